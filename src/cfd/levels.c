@@ -7,12 +7,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd/levels_impl.h"
 #include "flaptrim/cfd_domain.h"
 #include "model/aero_private.h"
 
 typedef struct {
     ft_cfd_options cfd; /* the coarsest level's */
     ft_cfd_levels_options opt;
+    ft_cfd_level_factory make; /* one level's model (ft_cfd_create)   */
+    void *make_ctx;
+    int evaluated;             /* the last evaluation succeeded        */
     ft_aero_model *level[FT_CFD_LEVELS_MAX];
     ft_cycle_loads *loads[FT_CFD_LEVELS_MAX];
     ft_cfd_levels_result res;
@@ -159,6 +163,7 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
 {
     levels_state *q = state;
     drop_levels(q);
+    q->evaluated = 0;
     ft_cfd_levels_result *res = &q->res;
     memset(res, 0, sizeof *res);
     res->levels = q->opt.levels;
@@ -184,7 +189,7 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
         snprintf(line, sizeof line, "level %d of %d: grid %d x %d x %d, dx = %.4g R, C_eta = %.4g T",
                  l + 1, q->opt.levels, o.n[0], o.n[1], o.n[2], res->dx[l], o.c_eta);
         notify(&q->cfd, line);
-        st = ft_cfd_create(&o, &q->level[l], err);
+        st = q->make(q->make_ctx, &o, &q->level[l], err);
         if (st == FT_OK)
             st = ft_cycle_loads_create(L->n, &q->loads[l], err);
         if (st == FT_OK) {
@@ -220,6 +225,7 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
         res->extrapolated = 1;
     }
     combine(q, res->history_order, L);
+    q->evaluated = 1;
     return FT_OK;
 }
 
@@ -234,10 +240,24 @@ static void levels_destroy(void *state)
 
 static const ft_aero_model_type levels_type = {"cfd-levels", levels_evaluate, levels_destroy, 0};
 
+static ft_status make_cfd(void *ctx, const ft_cfd_options *o, ft_aero_model **out,
+                         ft_error *err)
+{
+    (void)ctx;
+    return ft_cfd_create(o, out, err);
+}
+
 ft_status ft_cfd_levels_create(const ft_cfd_options *cfd, const ft_cfd_levels_options *o,
                                ft_aero_model **out, ft_error *err)
 {
-    if (!cfd || !o || !out)
+    return ft_cfd_levels_create_with(cfd, o, make_cfd, NULL, out, err);
+}
+
+ft_status ft_cfd_levels_create_with(const ft_cfd_options *cfd, const ft_cfd_levels_options *o,
+                                    ft_cfd_level_factory make, void *make_ctx,
+                                    ft_aero_model **out, ft_error *err)
+{
+    if (!cfd || !o || !make || !out)
         return ft_error_set(err, FT_EINVAL, "ft_cfd_levels_create: NULL argument");
     *out = NULL;
     if (o->levels < 1 || o->levels > FT_CFD_LEVELS_MAX)
@@ -250,7 +270,7 @@ ft_status ft_cfd_levels_create(const ft_cfd_options *cfd, const ft_cfd_levels_op
         return ft_error_set(err, FT_ERANGE, "cfd levels: need 0 < p_lo < p_hi and p_formal > 0");
     /* the level options are checked now, as each level's model will be */
     ft_aero_model *probe = NULL;
-    ft_status st = ft_cfd_create(cfd, &probe, err);
+    ft_status st = make(make_ctx, cfd, &probe, err);
     ft_aero_destroy(&probe);
     if (st != FT_OK)
         return st;
@@ -259,6 +279,8 @@ ft_status ft_cfd_levels_create(const ft_cfd_options *cfd, const ft_cfd_levels_op
         return ft_error_set(err, FT_ENOMEM, "cfd levels: out of memory");
     q->cfd = *cfd;
     q->opt = *o;
+    q->make = make;
+    q->make_ctx = make_ctx;
     return ft_aero_create(&levels_type, q, out, err);
 }
 
@@ -267,5 +289,5 @@ const ft_cfd_levels_result *ft_cfd_levels_last(const ft_aero_model *m)
     if (ft_aero_type_of(m) != &levels_type)
         return NULL;
     const levels_state *q = ft_aero_state_of(m);
-    return q->res.levels > 0 && q->res.run[q->res.levels - 1] ? &q->res : NULL;
+    return q->evaluated ? &q->res : NULL;
 }
