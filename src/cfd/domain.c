@@ -249,7 +249,7 @@ void ft_cfd_domain_describe(const ft_cfd_options *o, const ft_cfd_clearance *c,
     double dx = fmax(o->box[0] / o->n[0], fmax(o->box[1] / o->n[1], o->box[2] / o->n[2]));
     snprintf(buf, size,
              "box %.3f x %.3f x %.3f R, grid %d x %d x %d, dx = %.4g R (c/dx = %.2f), sponge "
-             "%.3g R; clearance to the sponge x -%.2f/+%.2f, y -%.2f/+%.2f, z -%.2f/+%.2f R; "
+             "%.3g R; clearance to the sponge (low/high face) x %.2f/%.2f, y %.2f/%.2f, z %.2f/%.2f R; "
              "periodic images %.2f, %.2f, %.2f R apart",
              o->box[0], o->box[1], o->box[2], o->n[0], o->n[1], o->n[2], dx, mean_chord_R / dx,
              o->sponge, c->gap[0][0], c->gap[0][1], c->gap[1][0], c->gap[1][1], c->gap[2][0],
