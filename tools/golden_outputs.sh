@@ -11,7 +11,9 @@ BUILD=${1:?build dir}; OUT=${2:?output dir}
 BUILD_ABS=$(cd "$BUILD" && pwd); FT=$BUILD_ABS/flaptrim
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 rm -rf "$OUT"; mkdir -p "$OUT"; cd "$OUT"
-ex=$ROOT/examples
+# the examples from one fixed place: case paths are written into outputs
+ex=/tmp/flaptrim_golden_examples
+rm -rf "$ex" && cp -r "$ROOT/examples" "$ex"
 run() { local name=$1; shift; "$FT" "$@" >"$name.stdout" 2>"$name.stderr"; echo "$name rc=$?" >>rc.txt; }
 export OMP_NUM_THREADS=1
 export PATH="$BUILD_ABS:$PATH"
