@@ -6,7 +6,7 @@
 
 #include "case/case_keys.h"
 #include "flaptrim/case.h"
-#include "io/checkpoint.h"
+#include "io/hash.h"
 
 /* Sections that never shape a CFD run. */
 static const char *const skipped_sections[] = {"qs", "trim", "coupling", "output"};

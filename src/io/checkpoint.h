@@ -54,13 +54,14 @@
  * back slab by slab (ft_ckpt_get_slab).
  *
  * HDF5 errors: automatic printing is off during each call and restored
- * after (see io/h5fields.h). Threads: caller-owned objects, no shared
+ * after (see io/h5_plumbing.h). Threads: caller-owned objects, no shared
  * state; one object per thread at a time.
  */
 #ifndef FT_IO_CHECKPOINT_H
 #define FT_IO_CHECKPOINT_H
 
 #include "flaptrim/status.h"
+#include "io/hash.h"
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -75,25 +76,6 @@ enum {
     /* Item names: [A-Za-z_][A-Za-z0-9_]*, at most this long. */
     FT_CKPT_NAME_MAX = 63
 };
-
-/* ---- checksums and hashes ------------------------------------------------ */
-
-/* CRC-32 as in zlib / PNG / gzip (reflected polynomial 0xEDB88320,
- * initial and final XOR 0xFFFFFFFF): "123456789" gives 0xCBF43926. The
- * tables (8 KiB) live in the object: no global state. */
-typedef struct ft_crc32 {
-    uint32_t table[8][256];
-    uint32_t state;
-} ft_crc32;
-
-void ft_crc32_init(ft_crc32 *c);
-void ft_crc32_update(ft_crc32 *c, const void *data, size_t len);
-uint32_t ft_crc32_value(const ft_crc32 *c);
-
-/* 64-bit FNV-1a, to turn a case's defining text into the case_hash:
- *   h = ft_ckpt_hash(FT_CKPT_HASH_INIT, text, strlen(text)); */
-#define FT_CKPT_HASH_INIT UINT64_C(0xcbf29ce484222325)
-uint64_t ft_ckpt_hash(uint64_t h, const void *data, size_t len);
 
 /* ---- writing ------------------------------------------------------------ */
 
