@@ -58,6 +58,10 @@ typedef struct {
 
 void ft_cfd_levels_options_default(ft_cfd_levels_options *o);
 
+/* What ft_cfd_levels_create needs of `o`: FT_OK, or FT_ERANGE / FT_EINVAL
+ * with the field's case-file key in err->key. */
+ft_status ft_cfd_levels_options_check(const ft_cfd_levels_options *o, ft_error *err);
+
 /* The multiple the coarsest grid must be of so that every level is an
  * integer grid (ratio 1.5: 2 for two levels, 4 for three; else 1): the
  * `multiple` of ft_cfd_domain_resolve. */

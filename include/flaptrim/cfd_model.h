@@ -158,6 +158,11 @@ typedef struct {
 
 void ft_cfd_options_default(ft_cfd_options *o);
 
+/* What ft_cfd_create needs of `o` (the solver checks its own options
+ * again): FT_OK, or FT_ERANGE / FT_EINVAL with the field's case-file key
+ * ("a|b" for a rule across two) in err->key. */
+ft_status ft_cfd_options_check(const ft_cfd_options *o, ft_error *err);
+
 /* The CFD model; ft_aero_evaluate runs the solver. */
 ft_status ft_cfd_create(const ft_cfd_options *opt, ft_aero_model **out, ft_error *err);
 

@@ -68,6 +68,8 @@ ft_status ft_delta_resample(const ft_delta *src, ft_delta *dst, ft_error *err);
 ft_status ft_qs_delta_create(ft_aero_model *qs, const ft_delta *delta, ft_aero_model **out,
                              ft_error *err);
 
+enum { FT_COUPLE_MAX_ITERATIONS = 64 }; /* most coupling iterations */
+
 typedef struct {
     int max_iterations;   /* coupling iterations (default 8)               */
     double var_tol;       /* [rad] (default 0.05 deg)                      */
@@ -80,6 +82,10 @@ typedef struct {
 } ft_couple_options;
 
 void ft_couple_options_default(ft_couple_options *o);
+
+/* What ft_couple_run needs of `o`: FT_OK, or FT_ERANGE / FT_EINVAL with the
+ * field's case-file key in err->key. */
+ft_status ft_couple_options_check(const ft_couple_options *o, ft_error *err);
 
 /* Which high-fidelity model `flaptrim couple` uses. */
 typedef enum {
@@ -112,6 +118,10 @@ typedef struct {
 } ft_coupling_options;
 
 void ft_coupling_options_default(ft_coupling_options *o);
+
+/* ft_couple_options_check and the rest of [coupling]: FT_OK, or FT_ERANGE /
+ * FT_EINVAL with the field's case-file key in err->key. */
+ft_status ft_coupling_options_check(const ft_coupling_options *o, ft_error *err);
 
 /* One iteration's record. */
 typedef struct {
@@ -158,7 +168,7 @@ typedef int (*ft_couple_cache)(void *ctx, int k, ft_couple_start *start, ft_cycl
 typedef struct {
     ft_status status;              /* FT_OK when converged               */
     int converged, iterations;
-    ft_couple_iteration history[64];
+    ft_couple_iteration history[FT_COUPLE_MAX_ITERATIONS];
     ft_trim_result trim;           /* the final QS + delta trim          */
     ft_kinematics kinematics;      /* final kinematics                   */
     ft_flight flight;

@@ -72,6 +72,10 @@ typedef struct {
  * no inflow, 20 strips. */
 void ft_qs_options_default(ft_qs_options *opt);
 
+/* What ft_qs_create needs of `opt`: FT_OK, or FT_ERANGE / FT_EINVAL with
+ * the field's case-file key in err->key. */
+ft_status ft_qs_options_check(const ft_qs_options *opt, ft_error *err);
+
 /* Create a QS model (contract of flaptrim/aero.h). */
 ft_status ft_qs_create(const ft_qs_options *opt, ft_aero_model **out, ft_error *err);
 

@@ -2,6 +2,8 @@
 #ifndef FLAPTRIM_TRIM_OPTIONS_H
 #define FLAPTRIM_TRIM_OPTIONS_H
 
+#include "flaptrim/status.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -45,6 +47,10 @@ typedef struct {
 } ft_trim_options;
 
 void ft_trim_options_default(ft_trim_options *opt);
+
+/* What ft_trim_solve and ft_trim_jacobian need of `opt`: FT_OK, or
+ * FT_ERANGE / FT_EINVAL with the field's case-file key in err->key. */
+ft_status ft_trim_options_check(const ft_trim_options *opt, ft_error *err);
 
 #ifdef __cplusplus
 }

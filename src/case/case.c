@@ -1,6 +1,7 @@
-/* Case files (flaptrim/case.h): defaults, INI reading, --set overrides,
- * lookups and cross-key checks. What each key means and how its text is
- * parsed lives in the key table (case/case_keys.c).
+/* Case files (flaptrim/case.h): defaults, INI reading, --set overrides and
+ * lookups. What each key means, its default and how its text is parsed
+ * live in the key table (case/case_keys.c); errors that say where in
+ * case_report.c, the cross-key checks in case_check.c.
  *
  * Loading is three steps, so that a failure leaves the caller's case alone:
  *  1. read: inih parses the file through our line reader; every entry is
@@ -24,237 +25,27 @@
 #include <string.h>
 
 #include "case/case_keys.h"
-#include "case/suggest.h"
-#include "core/units.h"
-#include "flaptrim/external.h"
+#include "case/case_report.h"
 #include "io/fsutil.h"
 
-#define DEG FT_UNITS_DEG
-#define MM 1e-3 /* the scales of core/units.c, so defaults equal parsed text */
-#define MG 1e-6
-
 enum {
-    LINE_CAP = 8192,    /* longest physical line (chord tables can be long) */
-    SECTION_CAP = 64,
-    KEY_CAP = 48,       /* inih keeps 50 bytes of a name                    */
+    LINE_CAP = 8192, /* longest physical line (chord tables can be long) */
+    SECTION_CAP = FT_CASE_SECTION_CAP,
+    KEY_CAP = FT_CASE_KEY_CAP,
     WHY_CAP = 768
 };
 
 /* ---- defaults ------------------------------------------------------------- */
 
-static void default_motion(ft_wing_motion *m)
-{
-    memset(m, 0, sizeof *m);
-    m->law = FT_LAW_STANDARD;
-    m->phi_max = 45 * DEG;
-    m->phi_off = 0.0;
-    m->beta = 0.0;
-    m->alpha_mid = 40 * DEG;
-    m->pitch_sharpness = 2.7;
-    /* One harmonic: flap_cos = 1 is the standard flap law; pitch 90 deg -
-     * 50 deg sin(tau) meets alpha_mid = 40 deg at mid-stroke. */
-    m->n_harmonics = 1;
-    m->flap_cos[0] = 1.0;
-    m->pitch_mean = 90 * DEG;
-    m->pitch_sin[0] = -50 * DEG;
-    m->dev_mean = 0.0;
-}
-
+/* The key table's defaults (case_keys.c), then the options no key sets from
+ * the modules that own them. */
 void ft_case_default(ft_case *c)
 {
     if (!c)
         return;
-    memset(c, 0, sizeof *c);
-
-    ft_vehicle_spec *v = &c->vehicle;
-    v->mass = 1.11 * MG;
-    v->gravity = 9.81;
-    /* inertia 0: derived from the body ellipsoid */
-    ft_wing_spec *w = &v->wing;
-    w->kind = FT_PLANFORM_DROSOPHILA;
-    w->length = 3 * MM;
-    w->root_offset = 0.0;
-    w->aspect_ratio = 2.8;
-    w->pitch_axis = 0.25;
-    w->thickness = 0.0;
-    w->table_n = 0; /* NaN marks unused chord-table entries (see case_keys.c) */
-    for (int i = 0; i < FT_CHORD_TABLE_MAX; i++)
-        w->table_eta[i] = w->table_chord[i] = NAN;
-    v->hinge[0] = 0.3 * MM;
-    v->hinge[1] = 1.0 * MM;
-    v->hinge[2] = -0.4 * MM;
-    v->body.length = 3.2 * MM;
-    v->body.diameter = 1.28 * MM;
-    v->body.aerodynamics = 0;
-
-    c->kinematics.frequency = 200.0;
-    for (int i = 0; i < FT_NWINGS; i++)
-        default_motion(&c->kinematics.wing[i]);
-
-    ft_flight *f = &c->flight;
-    f->roll_fraction = 1.0;
-    f->air.density = 1.225;
-    f->air.kinematic_viscosity = 1.46e-5;
-    f->air.sound_speed = 343.0;
-
-    ft_qs_options_default(&c->qs);
-    ft_trim_options_default(&c->trim);
+    ft_case_keys_defaults(c);
     ft_cfd_options_default(&c->cfd);
     ft_cfd_levels_options_default(&c->cfd_levels);
-    ft_coupling_options_default(&c->coupling);
-    /* solver = external (flaptrim/external.h): no command, a day's limit,
-     * the trim's phases */
-    c->coupling.command[0] = '\0';
-    c->coupling.command_timeout = 86400.0;
-    c->coupling.external_samples = 0;
-
-    snprintf(c->output.directory, sizeof c->output.directory, "out");
-    c->output.plots = 1;
-}
-
-/* ---- errors that say where ------------------------------------------------ */
-
-/* Where a value came from: a file line, or one --set assignment. */
-typedef struct {
-    const char *file;       /* case file, or NULL                 */
-    int line;               /* 1-based, 0 if unknown              */
-    const char *assignment; /* "section.key=value" for --set      */
-} origin;
-
-static ft_status report(ft_error *err, const origin *o, ft_status code, const char *key,
-                        const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 5, 6)))
-#endif
-    ;
-
-/* File entries read "FILE:LINE: section.key: why"; overrides read
- * "--set section.key=value: why" with err->file "--set". */
-static ft_status report(ft_error *err, const origin *o, ft_status code, const char *key,
-                        const char *fmt, ...)
-{
-    if (!err)
-        return code;
-    char body[FT_ERROR_MSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    if (!o->assignment)
-        return ft_error_set_at(err, code, o->file, o->line, key, "%s", body);
-    ft_error_set(err, code, "--set %.200s: %.800s", o->assignment, body);
-    snprintf(err->file, sizeof err->file, "--set");
-    snprintf(err->key, sizeof err->key, "%s", key ? key : "");
-    return code;
-}
-
-/* ---- where each key came from (ft_case_origin) ----------------------------- */
-
-static int origin_slot(int wings)
-{
-    return wings == FT_WINGS_RIGHT ? 1 : wings == FT_WINGS_LEFT ? 2 : 0;
-}
-
-static void note_origin(ft_case *c, const ft_case_key *k, int wings, int line)
-{
-    ptrdiff_t i = k - ft_case_keys_at(0);
-    if (i >= 0 && i < FT_CASE_KEYS_CAP)
-        c->origin.line[i][origin_slot(wings)] = line;
-}
-
-/* "section.key" for err->key. */
-static void full_key(char *buf, size_t cap, const char *section, const char *key)
-{
-    snprintf(buf, cap, "%.60s.%.60s", section, key);
-}
-
-static const char *sections_text(char *buf, size_t cap)
-{
-    size_t used = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < ft_case_section_count(); i++) {
-        int n = snprintf(buf + used, cap - used, "%s%s", i ? ", " : "", ft_case_section_at(i));
-        if (n < 0 || (size_t)n >= cap - used)
-            break;
-        used += (size_t)n;
-    }
-    return buf;
-}
-
-static ft_status unknown_section(ft_error *err, const origin *o, const char *section)
-{
-    ft_suggest sg;
-    ft_suggest_init(&sg, section);
-    for (int i = 0; i < ft_case_section_count(); i++)
-        ft_suggest_consider(&sg, ft_case_section_at(i));
-    char shown[SECTION_CAP + 2], list[256];
-    snprintf(shown, sizeof shown, "[%.60s]", section);
-    const char *best = ft_suggest_best(&sg);
-    if (best)
-        return report(err, o, FT_EKEY, shown, "unknown section; did you mean [%s]?", best);
-    return report(err, o, FT_EKEY, shown, "unknown section (sections: %s)",
-                  sections_text(list, sizeof list));
-}
-
-static int key_valid_in(const ft_case_key *k, const char *section)
-{
-    return strcmp(k->info.section, section) == 0 ||
-           (k->scope == FT_SCOPE_WING && ft_case_section_wings(section));
-}
-
-/* Unknown key: say where it belongs if it exists elsewhere, else suggest
- * the closest key of this section, else of any section. */
-static ft_status unknown_key(ft_error *err, const origin *o, const char *section,
-                             const char *key)
-{
-    char fk[FT_ERROR_KEY_LEN];
-    full_key(fk, sizeof fk, section, key);
-    char where[160] = "";
-    for (int i = 0; i < ft_case_keys_size(); i++) {
-        const ft_case_key *k = ft_case_keys_at(i);
-        if (strcmp(k->info.key, key) != 0)
-            continue;
-        if (ft_case_section_wings(section) && strcmp(k->info.section, "kinematics") == 0)
-            return report(err, o, FT_EKEY, fk,
-                          "key '%s' is shared by both wings; it belongs in [kinematics]", key);
-        if (k->scope == FT_SCOPE_WING)
-            return report(err, o, FT_EKEY, fk,
-                          "unknown key in [%s]: key '%s' belongs in [kinematics] (or "
-                          "[kinematics.right] / [kinematics.left] for one wing)",
-                          section, key);
-        size_t used = strlen(where);
-        snprintf(where + used, sizeof where - used, "%s[%s]", used ? " or " : "",
-                 k->info.section);
-    }
-    if (where[0])
-        return report(err, o, FT_EKEY, fk, "unknown key in [%s]: key '%s' belongs in %s",
-                      section, key, where);
-    ft_suggest here, anywhere;
-    ft_suggest_init(&here, key);
-    ft_suggest_init(&anywhere, key);
-    const ft_case_key *best_any = NULL;
-    for (int i = 0; i < ft_case_keys_size(); i++) {
-        const ft_case_key *k = ft_case_keys_at(i);
-        if (key_valid_in(k, section)) {
-            ft_suggest_consider(&here, k->info.key);
-        } else {
-            const char *before = ft_suggest_best(&anywhere);
-            ft_suggest_consider(&anywhere, k->info.key);
-            if (ft_suggest_best(&anywhere) != before)
-                best_any = k;
-        }
-    }
-    const char *best = ft_suggest_best(&here);
-    const char *why_case = here.best_distance == 0 ? " (keys are case-sensitive)" : "";
-    if (best)
-        return report(err, o, FT_EKEY, fk, "unknown key '%s' in [%s]; did you mean '%s'?%s",
-                      key, section, best, why_case);
-    if (best_any)
-        return report(err, o, FT_EKEY, fk,
-                      "unknown key '%s' in [%s]; did you mean '%s' in [%s]?", key, section,
-                      best_any->info.key, best_any->info.section);
-    return report(err, o, FT_EKEY, fk,
-                  "unknown key '%s' in [%s] ('flaptrim keys' lists every key)", key, section);
 }
 
 /* ---- reading: a line reader in front of inih ------------------------------- *
@@ -315,8 +106,8 @@ static void fail(reader *r, ft_status code, const char *key, const char *fmt, ..
     va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
-    origin o = {r->path, r->line, NULL};
-    r->failed = report(r->err, &o, code, key, "%s", body);
+    ft_case_where o = {r->path, r->line, NULL};
+    r->failed = ft_case_report(r->err, &o, code, key, "%s", body);
 }
 
 /* Read one physical line into r->text (without its end). A line ends at
@@ -417,8 +208,8 @@ static int check_syntax(reader *r)
         r->section_ok = ft_case_section_known(name);
         snprintf(r->section, sizeof r->section, "%s", name);
         if (!r->section_ok && !r->failed) {
-            origin o = {r->path, r->line, NULL};
-            r->failed = unknown_section(r->err, &o, name);
+            ft_case_where o = {r->path, r->line, NULL};
+            r->failed = ft_case_unknown_section(r->err, &o, name);
         }
         r->len = (size_t)snprintf(s, sizeof r->text, "[%s]", name);
         return 1;
@@ -635,15 +426,15 @@ static int on_entry(void *user, const char *section, const char *name, const cha
         return 1; /* unknown section: reported at its header */
     const ft_case_key *k = ft_case_key_find(section, name);
     if (!k) {
-        origin o = {r->path, r->line, NULL};
-        r->failed = unknown_key(r->err, &o, section, name);
+        ft_case_where o = {r->path, r->line, NULL};
+        r->failed = ft_case_unknown_key(r->err, &o, section, name);
         return 1;
     }
     for (size_t i = 0; i < r->n_entries; i++) {
         const entry *e = &r->entries[i];
         if (e->k == k && strcmp(e->section, section) == 0) {
             char fk[FT_ERROR_KEY_LEN];
-            full_key(fk, sizeof fk, section, name);
+            ft_case_full_key(fk, sizeof fk, section, name);
             fail(r, FT_EKEY, fk, "duplicate key '%s' in [%s] (first set on line %d)", name,
                  section, e->line);
             return 1;
@@ -702,42 +493,16 @@ static ft_status apply_entries(const reader *r, ft_case *c, ft_error *err)
             char why[WHY_CAP];
             ft_status st = ft_case_key_apply(e->k, e->value, e->wings, c, why, sizeof why);
             if (st == FT_OK)
-                note_origin(c, e->k, e->wings, e->line);
+                ft_case_note_origin(c, e->k, e->wings, e->line);
             if (st != FT_OK) {
                 char fk[FT_ERROR_KEY_LEN];
-                full_key(fk, sizeof fk, e->section, e->key);
-                origin o = {r->path, e->line, NULL};
-                return report(err, &o, st, fk, "%s", why);
+                ft_case_full_key(fk, sizeof fk, e->section, e->key);
+                ft_case_where o = {r->path, e->line, NULL};
+                return ft_case_report(err, &o, st, fk, "%s", why);
             }
         }
     }
     return FT_OK;
-}
-
-/* Split "a.b.c" at its last dot into section "a.b" and key "c". */
-static int split_name(const char *name, size_t n, char *section, size_t scap, char *key,
-                      size_t kcap)
-{
-    while (n > 0 && is_space(name[n - 1]))
-        n--;
-    while (n > 0 && is_space(*name)) {
-        name++;
-        n--;
-    }
-    const char *dot = NULL;
-    for (size_t i = 0; i < n; i++)
-        if (name[i] == '.')
-            dot = name + i;
-    if (!dot || dot == name || dot == name + n - 1)
-        return 0;
-    size_t ns = (size_t)(dot - name), nk = n - ns - 1;
-    if (ns >= scap || nk >= kcap)
-        return 0;
-    memcpy(section, name, ns);
-    section[ns] = '\0';
-    memcpy(key, dot + 1, nk);
-    key[nk] = '\0';
-    return 1;
 }
 
 /* "section.key=value" into `c` (unchecked across keys), from --set or, when
@@ -745,33 +510,33 @@ static int split_name(const char *name, size_t n, char *section, size_t scap, ch
 static ft_status apply_assignment_from(ft_case *c, const char *assignment, const char *file,
                                        const char *where, ft_error *err)
 {
-    origin o = {"--set", 0, assignment ? assignment : "(null)"};
+    ft_case_where o = {"--set", 0, assignment ? assignment : "(null)"};
     const char *eq = assignment ? strchr(assignment, '=') : NULL;
     char section[SECTION_CAP], key[KEY_CAP + 1];
-    if (!eq || !split_name(assignment, (size_t)(eq - assignment), section, sizeof section, key,
+    if (!eq || !ft_case_split_name(assignment, (size_t)(eq - assignment), section, sizeof section, key,
                            sizeof key))
-        return report(err, &o, FT_EPARSE, NULL,
+        return ft_case_report(err, &o, FT_EPARSE, NULL,
                       "expected section.key=value, e.g. --set wing.length=3mm or "
                       "--set kinematics.left.phi_max=50deg");
     char fk[FT_ERROR_KEY_LEN];
-    full_key(fk, sizeof fk, section, key);
+    ft_case_full_key(fk, sizeof fk, section, key);
     if (!ft_case_section_known(section)) {
-        ft_status st = unknown_section(err, &o, section);
+        ft_status st = ft_case_unknown_section(err, &o, section);
         if (err)
             snprintf(err->key, sizeof err->key, "%s", fk);
         return st;
     }
     const ft_case_key *k = ft_case_key_find(section, key);
     if (!k)
-        return unknown_key(err, &o, section, key);
+        return ft_case_unknown_key(err, &o, section, key);
     char why[WHY_CAP];
     int wings = ft_case_section_wings(section);
     ft_status st = ft_case_key_apply(k, eq + 1, wings, c, why, sizeof why);
     if (st != FT_OK && file)
         return ft_error_set_at(err, st, file, 0, where, "%s (%s)", why, fk);
     if (st != FT_OK)
-        return report(err, &o, st, fk, "%s", why);
-    note_origin(c, k, wings, file ? FT_FROM_OTHER : FT_FROM_SET);
+        return ft_case_report(err, &o, st, fk, "%s", why);
+    ft_case_note_origin(c, k, wings, file ? FT_FROM_OTHER : FT_FROM_SET);
     return FT_OK;
 }
 
@@ -854,325 +619,17 @@ ft_status ft_case_get_number(const ft_case *c, const char *section_key, double *
     if (!c || !section_key || !value)
         return ft_error_set(err, FT_EINVAL, "ft_case_get_number: NULL argument");
     char section[SECTION_CAP], key[KEY_CAP + 1];
-    origin o = {NULL, 0, NULL};
-    if (!split_name(section_key, strlen(section_key), section, sizeof section, key, sizeof key))
-        return report(err, &o, FT_EKEY, section_key, "expected section.key, e.g. wing.length");
+    ft_case_where o = {NULL, 0, NULL};
+    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key, sizeof key))
+        return ft_case_report(err, &o, FT_EKEY, section_key, "expected section.key, e.g. wing.length");
     if (!ft_case_section_known(section))
-        return unknown_section(err, &o, section);
+        return ft_case_unknown_section(err, &o, section);
     const ft_case_key *k = ft_case_key_find(section, key);
     if (!k)
-        return unknown_key(err, &o, section, key);
+        return ft_case_unknown_key(err, &o, section, key);
     ft_wing_side side = ft_case_section_wings(section) == FT_WINGS_LEFT ? FT_WING_LEFT
                                                                         : FT_WING_RIGHT;
     if (ft_case_key_number(k, c, side, value) != FT_OK)
-        return report(err, &o, FT_EINVAL, section_key, "not a numeric key");
-    return FT_OK;
-}
-
-/* ---- cross-key checks ------------------------------------------------------ *
- * A check across keys blames one key, and names where that key was set:
- * "FILE:LINE: section.key: why", "--set section.key: why", or the file it
- * came from (--kinematics) — the line kept in ft_case_origin. `keys` is
- * "a|b|...": the keys the check involves, the one to blame first; the first
- * of them that was set (rather than left at its default) is named. */
-
-/* The origin slot of "section.key" (0 when unset or unknown). */
-static int origin_of(const ft_case *c, const char *section_key)
-{
-    char section[SECTION_CAP], key[KEY_CAP + 1];
-    if (!split_name(section_key, strlen(section_key), section, sizeof section, key, sizeof key))
-        return 0;
-    const ft_case_key *k = ft_case_key_find(section, key);
-    if (!k)
-        return 0;
-    ptrdiff_t i = k - ft_case_keys_at(0);
-    if (i < 0 || i >= FT_CASE_KEYS_CAP)
-        return 0;
-    int slot = origin_slot(ft_case_section_wings(section));
-    int line = c->origin.line[i][slot];
-    return line != 0 || slot == 0 ? line : c->origin.line[i][0];
-}
-
-static ft_status blame(ft_error *err, const ft_case *c, ft_status code, const char *keys,
-                       const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 5, 6)))
-#endif
-    ;
-
-static ft_status blame_text(ft_error *err, const ft_case *c, ft_status code, const char *keys,
-                            const char *body)
-{
-    if (!err || !c || !keys)
-        return code;
-    /* the values applied last are the likeliest cause: --set, then the
-     * --kinematics file, then the first key set in the case file */
-    char key[FT_ERROR_KEY_LEN] = "", first[FT_ERROR_KEY_LEN] = "";
-    int line = 0;
-    for (int pass = 0; pass < 3 && !key[0]; pass++) {
-        for (const char *p = keys; *p;) {
-            size_t n = strcspn(p, "|");
-            char one[FT_ERROR_KEY_LEN];
-            snprintf(one, sizeof one, "%.*s", (int)(n < sizeof one ? n : sizeof one - 1), p);
-            if (!first[0])
-                snprintf(first, sizeof first, "%s", one);
-            int at = origin_of(c, one);
-            if ((pass == 0 && at == FT_FROM_SET) || (pass == 1 && at == FT_FROM_OTHER) ||
-                (pass == 2 && at > 0)) {
-                snprintf(key, sizeof key, "%s", one);
-                line = at;
-                break;
-            }
-            p += n + (p[n] == '|');
-        }
-    }
-    if (!key[0])
-        snprintf(key, sizeof key, "%s", first);
-    const char *file = c->source[0] ? c->source : NULL;
-    if (line == FT_FROM_SET) {
-        ft_error_set(err, code, "--set %s: %s", key, body);
-        snprintf(err->file, sizeof err->file, "--set");
-        snprintf(err->key, sizeof err->key, "%s", key);
-        return code;
-    }
-    if (line == FT_FROM_OTHER)
-        return ft_error_set_at(err, code, c->origin.other, 0, key, "%s", body);
-    return ft_error_set_at(err, code, file, line > 0 ? line : 0, key, "%s", body);
-}
-
-static ft_status blame(ft_error *err, const ft_case *c, ft_status code, const char *keys,
-                       const char *fmt, ...)
-{
-    char body[FT_ERROR_MSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    return blame_text(err, c, code, keys, body);
-}
-
-ft_status ft_case_blame(const ft_case *c, ft_status code, const char *keys, ft_error *err,
-                        const char *fmt, ...)
-{
-    char body[FT_ERROR_MSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    return blame_text(err, c, code, keys, body);
-}
-
-/* Number of chord-table entries before the first NaN (see case_keys.c). */
-static int table_length(const double *v)
-{
-    int n = 0;
-    while (n < FT_CHORD_TABLE_MAX && isfinite(v[n]))
-        n++;
-    return n;
-}
-
-/* planform = table: 2..64 points given in both lists, eta strictly
- * increasing from exactly 0 to exactly 1, chords >= 0 and not all zero. */
-static ft_status check_chord_table(const ft_case *c, ft_error *err)
-{
-    const ft_wing_spec *w = &c->vehicle.wing;
-    int ne = table_length(w->table_eta), nc = table_length(w->table_chord);
-    if (ne == 0 || nc == 0)
-        return blame(err, c, FT_EKEY,
-                     ne == 0 ? "wing.planform|wing.chord_values" : "wing.planform|wing.chord_eta",
-                     "planform = table needs both wing.chord_eta and wing.chord_values");
-    if (ne != nc)
-        return blame(err, c, FT_ERANGE, "wing.chord_values|wing.chord_eta",
-                     "chord_eta has %d points but chord_values has %d; give one chord per "
-                     "station",
-                     ne, nc);
-    if (ne < 2)
-        return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                     "a chord table needs at least 2 points (got %d)", ne);
-    if (w->table_eta[0] != 0.0 || w->table_eta[ne - 1] != 1.0)
-        return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                     "chord_eta must start at 0 and end at 1 (got %g ... %g)", w->table_eta[0],
-                     w->table_eta[ne - 1]);
-    double sum = 0.0;
-    for (int i = 0; i < ne; i++) {
-        if (i > 0 && !(w->table_eta[i] > w->table_eta[i - 1]))
-            return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                         "chord_eta must increase strictly: element %d (%g) follows %g", i + 1,
-                         w->table_eta[i], w->table_eta[i - 1]);
-        if (w->table_chord[i] < 0.0)
-            return blame(err, c, FT_ERANGE, "wing.chord_values",
-                         "chord_values must be >= 0: element %d is %g", i + 1,
-                         w->table_chord[i]);
-        sum += w->table_chord[i];
-    }
-    if (!(sum > 0.0))
-        return blame(err, c, FT_ERANGE, "wing.chord_values", "chord_values are all zero");
-    return FT_OK;
-}
-
-/* Initial wing and body angles inside the bounds the trim keeps:
- * phi_max + |phi_off| <= phi_sum_limit, |beta| <= beta_limit,
- * |body_pitch| <= body_pitch_limit. */
-static ft_status check_trim_bounds(const ft_case *c, ft_error *err)
-{
-    static const char *const section[FT_NWINGS] = {"kinematics.right", "kinematics.left"};
-    const ft_trim_options *t = &c->trim;
-    for (int w = 0; w < FT_NWINGS; w++) {
-        const ft_wing_motion *m = &c->kinematics.wing[w];
-        char keys[3 * FT_ERROR_KEY_LEN];
-        double sum = m->phi_max + fabs(m->phi_off);
-        if (sum > t->phi_sum_limit) {
-            snprintf(keys, sizeof keys, "%s.phi_max|%s.phi_off|trim.phi_sum_limit", section[w],
-                     section[w]);
-            return blame(err, c, FT_ERANGE, keys,
-                         "phi_max + |phi_off| = %g deg exceeds trim.phi_sum_limit = %g deg",
-                         sum / DEG, t->phi_sum_limit / DEG);
-        }
-        if (fabs(m->beta) > t->beta_limit) {
-            snprintf(keys, sizeof keys, "%s.beta|trim.beta_limit", section[w]);
-            return blame(err, c, FT_ERANGE, keys,
-                         "|beta| = %g deg exceeds trim.beta_limit = %g deg",
-                         fabs(m->beta) / DEG, t->beta_limit / DEG);
-        }
-    }
-    if (fabs(c->flight.body_pitch) > t->body_pitch_limit)
-        return blame(err, c, FT_ERANGE, "flight.body_pitch|trim.body_pitch_limit",
-                     "|body_pitch| = %g deg exceeds trim.body_pitch_limit = %g deg",
-                     fabs(c->flight.body_pitch) / DEG, t->body_pitch_limit / DEG);
-    return FT_OK;
-}
-
-/* [coupling] solver = external needs a command; a command's placeholders
- * must be known ones; external_samples is 0 or enough for the reader. */
-static ft_status check_external(const ft_case *c, ft_error *err)
-{
-    const ft_coupling_options *cp = &c->coupling;
-    if (cp->solver == FT_HF_EXTERNAL && !cp->command[0])
-        return blame(err, c, FT_EKEY, "coupling.solver|coupling.command",
-                     "solver = external needs a command, e.g. command = ./my_cfd --in "
-                     "{kinematics} --out {airloads} (docs/coupling.md)");
-    if (cp->command[0]) {
-        ft_error e;
-        ft_status st = ft_external_check_command(cp->command, &e);
-        if (st != FT_OK)
-            return blame(err, c, st, "coupling.command", "%s", e.message);
-    }
-    if (cp->external_samples != 0 && cp->external_samples < FT_EXTERNAL_MIN_SAMPLES)
-        return blame(err, c, FT_ERANGE, "coupling.external_samples",
-                     "external_samples = %d: give 0 (trim.samples) or at least %d",
-                     cp->external_samples, FT_EXTERNAL_MIN_SAMPLES);
-    return FT_OK;
-}
-
-/* Derived quantities must be representable: 0, or a magnitude between
- * FT_UNITS_TINY and FT_UNITS_HUGE (core/units.h), the range in which the
- * models' products and ratios of two such numbers stay normal doubles. */
-static int representable(double v)
-{
-    return v == 0.0 || (fabs(v) >= FT_UNITS_TINY && fabs(v) <= FT_UNITS_HUGE);
-}
-
-static ft_status check_derived(const ft_case *c, const ft_vehicle *veh, ft_error *err)
-{
-    const ft_flight *f = &c->flight;
-    double U = ft_reference_velocity(veh, &c->kinematics);
-    double q = ft_reference_pressure(veh, f, &c->kinematics);
-    double Re = f->air.kinematic_viscosity > 0.0
-                    ? U * veh->wing.mean_chord / f->air.kinematic_viscosity
-                    : 0.0;
-    const struct {
-        const char *name, *keys;
-        double v;
-    } d[] = {
-        {"weight", "vehicle.mass|vehicle.gravity", veh->weight},
-        {"wing area", "wing.length|wing.aspect_ratio", veh->wing.area},
-        {"mean chord", "wing.length|wing.aspect_ratio", veh->wing.mean_chord},
-        {"roll inertia", "vehicle.mass|body.diameter", veh->inertia[0]},
-        {"pitch inertia", "vehicle.mass|body.length", veh->inertia[1]},
-        {"reference velocity", "kinematics.frequency|wing.length", U},
-        {"reference pressure", "air.density|kinematics.frequency", q},
-        {"Reynolds number", "air.kinematic_viscosity|wing.length", Re},
-    };
-    for (size_t i = 0; i < sizeof d / sizeof *d; i++)
-        if (!isfinite(d[i].v) || !representable(d[i].v))
-            return blame(err, c, FT_ERANGE, d[i].keys,
-                         "the %s derived from this value is %g, outside the range flaptrim "
-                         "computes with (0 or %g to %g in SI units)",
-                         d[i].name, d[i].v, FT_UNITS_TINY, FT_UNITS_HUGE);
-    return FT_OK;
-}
-
-/* A message from the model code, prefixed with the case file name. */
-static ft_status with_file(ft_error *err, ft_status st, const char *file, const char *what)
-{
-    if (!err)
-        return st;
-    if (file) {
-        ft_error_prefix(err, "%s: %s", file, what);
-        if (!err->file[0])
-            snprintf(err->file, sizeof err->file, "%.*s", (int)sizeof err->file - 1, file);
-    } else if (what[0]) {
-        ft_error_prefix(err, "%s", what);
-    }
-    return st;
-}
-
-ft_status ft_case_check(const ft_case *c, ft_error *err)
-{
-    if (!c)
-        return ft_error_set(err, FT_EINVAL, "ft_case_check: NULL case");
-    const char *file = c->source[0] ? c->source : NULL;
-    const ft_wing_spec *w = &c->vehicle.wing;
-    if (!(w->root_offset < w->length))
-        return blame(err, c, FT_ERANGE, "wing.root_offset|wing.length",
-                     "root_offset (%g mm) must be less than the wing length (%g mm)",
-                     w->root_offset / MM, w->length / MM);
-    if (w->kind == FT_PLANFORM_TABLE) {
-        ft_status st = check_chord_table(c, err);
-        if (st != FT_OK)
-            return st;
-    }
-    if (c->vehicle.body.diameter > c->vehicle.body.length)
-        return blame(err, c, FT_ERANGE, "body.diameter|body.length",
-                     "body diameter (%g mm) exceeds its length (%g mm): the body is a prolate "
-                     "ellipsoid along x",
-                     c->vehicle.body.diameter / MM, c->vehicle.body.length / MM);
-    ft_status st = check_trim_bounds(c, err);
-    if (st != FT_OK)
-        return st;
-    if (c->cfd.max_cycles < c->cfd.min_cycles)
-        return blame(err, c, FT_ERANGE, "cfd.max_cycles|cfd.min_cycles",
-                     "max_cycles (%d) must be at least min_cycles (%d)", c->cfd.max_cycles,
-                     c->cfd.min_cycles);
-    if (c->cfd_levels.ratio != 1.5 && c->cfd_levels.ratio != 2.0)
-        return blame(err, c, FT_ERANGE, "cfd.level_ratio",
-                     "level_ratio = %g: the levels refine by 1.5 or 2", c->cfd_levels.ratio);
-    static const char *const n_key[3] = {"cfd.nx", "cfd.ny", "cfd.nz"};
-    for (int a = 0; a < 3; a++)
-        if (c->cfd.n[a] > 0 && c->cfd.n[a] < 8)
-            return blame(err, c, FT_ERANGE, n_key[a],
-                         "%s = %d: a grid needs at least 8 points (0: from "
-                         "cfd.points_per_chord)",
-                         n_key[a], c->cfd.n[a]);
-    st = check_external(c, err);
-    if (st != FT_OK)
-        return st;
-    ft_vehicle *veh = malloc(sizeof *veh);
-    if (!veh)
-        return ft_error_set(err, FT_ENOMEM, "out of memory");
-    st = ft_vehicle_init(&c->vehicle, veh, err);
-    if (st == FT_OK)
-        st = check_derived(c, veh, err);
-    else
-        with_file(err, st, file, "");
-    free(veh);
-    if (st != FT_OK)
-        return st;
-    static const char *const wing_name[FT_NWINGS] = {"right wing: ", "left wing: "};
-    for (int i = 0; i < FT_NWINGS; i++) {
-        st = ft_wing_motion_check(&c->kinematics.wing[i], err);
-        if (st != FT_OK)
-            return with_file(err, st, file, wing_name[i]);
-    }
+        return ft_case_report(err, &o, FT_EINVAL, section_key, "not a numeric key");
     return FT_OK;
 }

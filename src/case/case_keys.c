@@ -1,8 +1,10 @@
 /* The case-file key table and the typed parsers behind it (case/case_keys.h).
  *
- * To add a key: add one entry below (default text, range text, doc), set
- * the same default in ft_case_default (case.c); tests/test_case.c checks that
- * the default text, the range text and the enum choices agree with the code.
+ * To add a key: add one entry below. Its default text is the one home of the
+ * default: ft_case_keys_defaults applies it as if it were written in a case
+ * file, and ft_case_default and the modules' *_options_default take their
+ * values from there. tests/test_case.c checks that the range text and the
+ * enum choices agree with the code.
  */
 #include "case/case_keys.h"
 
@@ -511,6 +513,22 @@ static const char *const sections[] = {"vehicle", "wing",   "body", "kinematics"
                                        "flight", "air", "qs", "trim", "cfd", "coupling", "output"};
 
 int ft_case_keys_size(void) { return N_OF(table); }
+
+/* Every entry's default text applied onto zeros, as if written in a case
+ * file (unused chord-table entries are NaN, see put_chord_list); an entry
+ * without one (the chord table, paths, the external command, field phases)
+ * keeps its zero. The texts parse (tests/test_case.c), so no status. */
+void ft_case_keys_defaults(ft_case *c)
+{
+    memset(c, 0, sizeof *c);
+    for (int i = 0; i < FT_CHORD_TABLE_MAX; i++)
+        c->vehicle.wing.table_eta[i] = c->vehicle.wing.table_chord[i] = NAN;
+    char why[256];
+    for (int i = 0; i < N_OF(table); i++)
+        if (table[i].info.default_text[0])
+            (void)ft_case_key_apply(&table[i], table[i].info.default_text, FT_WINGS_BOTH, c, why,
+                                    sizeof why);
+}
 
 const ft_case_key *ft_case_keys_at(int i)
 {

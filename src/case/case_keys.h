@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 
+#include "core/option_check.h"
 #include "core/units.h"
 #include "flaptrim/case.h"
 
@@ -35,8 +36,7 @@ typedef enum {
                       wings, [kinematics.right] / [kinematics.left] one       */
 } ft_key_scope;
 
-/* Bounds flags: an open bound excludes the value itself. */
-enum { FT_LO_OPEN = 1, FT_HI_OPEN = 2 };
+/* Bounds flags FT_LO_OPEN, FT_HI_OPEN: core/option_check.h. */
 
 /* Which wings a per-wing key is applied to (bit i: wing i of ft_wing_side). */
 enum { FT_WINGS_RIGHT = 1, FT_WINGS_LEFT = 2, FT_WINGS_BOTH = 3 };
@@ -63,6 +63,11 @@ typedef struct ft_case_key {
 /* The table, in documentation order. */
 int ft_case_keys_size(void);
 const ft_case_key *ft_case_keys_at(int i); /* NULL if out of range */
+
+/* `c` with every key at its default (the entries' default_text) and every
+ * field no key sets at zero: the home of the defaults behind ft_case_default
+ * and the modules' *_options_default, which add the fields no key sets. */
+void ft_case_keys_defaults(ft_case *c);
 
 /* Sections a case file may contain, in the order they are applied. */
 int ft_case_section_count(void);

@@ -15,6 +15,7 @@
 #include "flaptrim/cfd.h"
 #include "flaptrim/cfd_io.h"
 #include "model/aero_private.h"
+#include "cfd/cfd_options.h"
 #include "cfd/fields_output.h"
 #include "cfd/model_checkpoint.h"
 
@@ -30,27 +31,6 @@ typedef struct {
     ft_cfd_run run;
     long cap; /* steps the run arrays hold */
 } cfd_state;
-
-void ft_cfd_options_default(ft_cfd_options *o)
-{
-    memset(o, 0, sizeof *o);
-    o->points_per_chord = 6.5;
-    o->clearance = 1.5;
-    o->origin[0] = o->origin[1] = o->origin[2] = -1.0;
-    o->c_eta = 2e-3;
-    o->cfl = 0.2;
-    o->sponge = 0.3;
-    o->c_sponge = 0.05;
-    o->min_cycles = 2;
-    o->max_cycles = 4;
-    o->warm_start = 1;
-    o->warm_min_cycles = 2;
-    o->periodic_tol = 0.01;
-    o->body = 1;
-    o->threads = 1;
-    o->n_inflow_planes = 1;
-    o->inflow_planes[0] = 0.5;
-}
 
 const char *ft_cfd_start_name(ft_cfd_start s)
 {
@@ -113,34 +93,6 @@ static ft_status run_reserve(cfd_state *q, long need, ft_error *err)
     r->cycle_mean = cm;
     q->cap = cap;
     return FT_OK;
-}
-
-/* Solver options from the model options: units R, 1/f; nu* = nu / (R^2 f). */
-static void solver_options(const cfd_state *q, const ft_aero_input *in, ft_ns_options *so)
-{
-    const ft_cfd_options *o = &q->opt;
-    double R = in->vehicle->wing.spec.length, f = in->kinematics->frequency;
-    ft_ns_options_default(so);
-    for (int k = 0; k < 3; k++) {
-        so->n[k] = o->n[k];
-        so->length[k] = o->box[k];
-        so->sponge_thickness[k] = o->sponge;
-        so->mean_flow[k] = -in->flight_state->velocity[k] / (R * f);
-    }
-    /* a turn: the body frame rotates with Omega_B (rad per period) */
-    for (int k = 0; k < 3; k++)
-        so->frame_rotation[k] = in->flight_state->omega[k] / f;
-    so->nu = in->flight->air.kinematic_viscosity / (R * R * f);
-    so->c_eta = o->c_eta;
-    so->cfl = o->cfl;
-    so->scheme = o->scheme;
-    so->c_sponge = o->c_sponge;
-    so->impose_mean_flow = 1;
-    so->threads = o->threads;
-    so->memory_limit = o->memory_limit;
-    so->comm = o->comm;
-    so->fft_effort = o->fft_effort;
-    so->dt_max = 0.01;
 }
 
 static void origin_of(const cfd_state *q, double origin[3])
@@ -717,7 +669,7 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
         q->opt.progress(q->opt.progress_ctx, &pi);
     }
     ft_ns_options so;
-    solver_options(q, in, &so);
+    ft_cfd_solver_options(&q->opt, in, &so);
     ft_ns_solver *s = NULL;
     run_control rc;
     memset(&rc, 0, sizeof rc);
@@ -784,36 +736,15 @@ static void cfd_destroy(void *state)
 /* body_motion 0: warm starts and checkpoints are keyed on the steady flight */
 static const ft_aero_model_type cfd_type = {"cfd", cfd_evaluate, cfd_destroy, 0};
 
-/* Checkpoint, stop and field options; sorts the field phases. */
-static ft_status check_output_options(ft_cfd_options *o, ft_error *err)
+/* Field phases in increasing order (insertion sort; a handful). */
+static void sort_phases(ft_cfd_options *o)
 {
-    if (o->checkpoint_every < 0 || o->stop_after_steps < 0)
-        return ft_error_set(err, FT_ERANGE,
-                            "cfd: checkpoint_every and stop_after_steps must be >= 0");
-    if (memchr(o->checkpoint_path, '\0', sizeof o->checkpoint_path) == NULL ||
-        memchr(o->fields_dir, '\0', sizeof o->fields_dir) == NULL)
-        return ft_error_set(err, FT_EINVAL, "cfd: checkpoint_path or fields_dir is too long");
-    if (o->n_field_phases < 0 || o->n_field_phases > FT_CFD_FIELD_PHASES_MAX ||
-        o->n_inflow_planes < 0 || o->n_inflow_planes > FT_CFD_INFLOW_PLANES_MAX)
-        return ft_error_set(err, FT_ERANGE, "cfd: at most %d field phases and %d inflow planes",
-                            FT_CFD_FIELD_PHASES_MAX, FT_CFD_INFLOW_PLANES_MAX);
-    for (int i = 1; i < o->n_field_phases; i++) /* insertion sort */
+    for (int i = 1; i < o->n_field_phases; i++)
         for (int j = i; j > 0 && o->field_phases[j] < o->field_phases[j - 1]; j--) {
             double t = o->field_phases[j];
             o->field_phases[j] = o->field_phases[j - 1];
             o->field_phases[j - 1] = t;
         }
-    for (int i = 0; i < o->n_field_phases; i++) {
-        double p = o->field_phases[i];
-        if (!(p >= 0.0 && p < 1.0))
-            return ft_error_set(err, FT_ERANGE, "cfd: field phase %g is not in [0, 1)", p);
-        if (i > 0 && p == o->field_phases[i - 1])
-            return ft_error_set(err, FT_ERANGE, "cfd: field phase %g is listed twice", p);
-    }
-    for (int i = 0; i < o->n_inflow_planes; i++)
-        if (!isfinite(o->inflow_planes[i]))
-            return ft_error_set(err, FT_ERANGE, "cfd: inflow plane distance is not finite");
-    return FT_OK;
 }
 
 ft_status ft_cfd_create(const ft_cfd_options *opt, ft_aero_model **out, ft_error *err)
@@ -826,25 +757,10 @@ ft_status ft_cfd_create(const ft_cfd_options *opt, ft_aero_model **out, ft_error
         o = *opt;
     else
         ft_cfd_options_default(&o);
-    if (o.min_cycles < 1 || o.max_cycles < o.min_cycles)
-        return ft_error_set(err, FT_ERANGE, "cfd: need 1 <= min_cycles <= max_cycles (got %d, %d)",
-                            o.min_cycles, o.max_cycles);
-    if (o.warm_start && o.warm_min_cycles < 1)
-        return ft_error_set(err, FT_ERANGE, "cfd: need warm_min_cycles >= 1 (got %d)",
-                            o.warm_min_cycles);
-    if (!(o.periodic_tol > 0.0) || !(o.c_eta > 0.0) || !(o.cfl > 0.0))
-        return ft_error_set(err, FT_ERANGE, "cfd: periodic_tol, c_eta and cfl must be > 0");
-    for (int k = 0; k < 3; k++)
-        if ((o.n[k] != 0 && o.n[k] < 8) || !(o.box[k] >= 0.0))
-            return ft_error_set(err, FT_ERANGE,
-                                "cfd: grid needs >= 8 points (0: automatic) and box >= 0 per "
-                                "axis (0: automatic)");
-    if (!(o.points_per_chord > 0.0) || !(o.clearance >= 0.0))
-        return ft_error_set(err, FT_ERANGE,
-                            "cfd: points_per_chord must be > 0 and clearance >= 0");
-    ft_status st = check_output_options(&o, err);
+    ft_status st = ft_cfd_options_check(&o, err);
     if (st != FT_OK)
         return st;
+    sort_phases(&o);
     cfd_state *q = calloc(1, sizeof *q);
     if (!q)
         return ft_error_set(err, FT_ENOMEM, "cfd: out of memory");

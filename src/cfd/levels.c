@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "case/case_keys.h"
+#include "core/option_check.h"
 #include "flaptrim/cfd_domain.h"
 #include "model/aero_private.h"
 
@@ -31,13 +33,36 @@ const char *ft_level_quantity_name(int q)
     return q >= 0 && q < FT_LEVEL_Q_COUNT ? names[q] : "?";
 }
 
+/* The keys' defaults (the key table is their one home); the order band
+ * and floor, which no key sets, are Richardson's. */
 void ft_cfd_levels_options_default(ft_cfd_levels_options *o)
 {
-    memset(o, 0, sizeof *o);
-    o->levels = 1;
-    o->ratio = 1.5;
-    o->eta_rule = FT_ETA_K_ETA;
+    ft_case c;
+    ft_case_keys_defaults(&c);
+    *o = c.cfd_levels;
     ft_rich_options_default(&o->rich);
+    o->rich.p_formal = c.cfd_levels.rich.p_formal;
+}
+
+/* 1..FT_CFD_LEVELS_MAX levels refined by 1.5 or 2, a known C_eta rule,
+ * 0 < p_lo < p_hi and a positive formal order. */
+ft_status ft_cfd_levels_options_check(const ft_cfd_levels_options *o, ft_error *err)
+{
+    if (!o)
+        return ft_error_set(err, FT_EINVAL, "ft_cfd_levels_options_check: NULL options");
+    ft_status st = ft_option_in("cfd", "levels", o->levels, 1.0, FT_CFD_LEVELS_MAX, 0, err);
+    if (st == FT_OK && o->ratio != 1.5 && o->ratio != 2.0)
+        st = ft_option_refuse(FT_ERANGE, "cfd", "level_ratio", err,
+                              "level_ratio = %g: the levels refine by 1.5 or 2", o->ratio);
+    if (st == FT_OK)
+        st = ft_option_choice("cfd", "eta_rule", (int)o->eta_rule, FT_ETA_RULE_COUNT, err);
+    if (st == FT_OK)
+        st = ft_option_in("cfd", "formal_order", o->rich.p_formal, 0.0, HUGE_VAL, FT_LO_OPEN, err);
+    if (st == FT_OK && !(o->rich.p_lo > 0.0 && o->rich.p_hi > o->rich.p_lo))
+        st = ft_option_refuse(FT_ERANGE, "cfd", "levels", err,
+                              "the order band needs 0 < p_lo < p_hi (got %g, %g)", o->rich.p_lo,
+                              o->rich.p_hi);
+    return st;
 }
 
 void ft_level_quantities(const ft_cycle_loads *L, double q[FT_LEVEL_Q_COUNT])
@@ -240,17 +265,12 @@ ft_status ft_cfd_levels_create(const ft_cfd_options *cfd, const ft_cfd_levels_op
     if (!cfd || !o || !out)
         return ft_error_set(err, FT_EINVAL, "ft_cfd_levels_create: NULL argument");
     *out = NULL;
-    if (o->levels < 1 || o->levels > FT_CFD_LEVELS_MAX)
-        return ft_error_set(err, FT_ERANGE, "cfd.levels must be 1, 2 or 3 (got %d)", o->levels);
-    if (o->ratio != 1.5 && o->ratio != 2.0)
-        return ft_error_set(err, FT_ERANGE, "cfd.level_ratio must be 1.5 or 2 (got %g)", o->ratio);
-    if ((int)o->eta_rule < 0 || o->eta_rule >= FT_ETA_RULE_COUNT)
-        return ft_error_set(err, FT_ERANGE, "cfd.eta_rule: unknown rule %d", (int)o->eta_rule);
-    if (!(o->rich.p_lo > 0.0) || !(o->rich.p_hi > o->rich.p_lo) || !(o->rich.p_formal > 0.0))
-        return ft_error_set(err, FT_ERANGE, "cfd levels: need 0 < p_lo < p_hi and p_formal > 0");
+    ft_status st = ft_cfd_levels_options_check(o, err);
+    if (st != FT_OK)
+        return st;
     /* the level options are checked now, as each level's model will be */
     ft_aero_model *probe = NULL;
-    ft_status st = ft_cfd_create(cfd, &probe, err);
+    st = ft_cfd_create(cfd, &probe, err);
     ft_aero_destroy(&probe);
     if (st != FT_OK)
         return st;

@@ -5,6 +5,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "case/case_keys.h"
+#include "core/option_check.h"
 #include "flaptrim/couple.h"
 
 static const char *const hf_names[FT_HF_COUNT] = {"cfd", "qs", "external"};
@@ -14,25 +16,62 @@ const char *ft_hf_solver_name(ft_hf_solver s)
     return (s >= 0 && s < FT_HF_COUNT) ? hf_names[s] : NULL;
 }
 
+/* The [coupling] keys' defaults, whose one home is the key table. */
 void ft_coupling_options_default(ft_coupling_options *o)
 {
-    o->solver = FT_HF_CFD;
-    o->qs_fit = FT_COEF_WHITNEY2010;
-    o->hf_jacobian = 0;
-    o->hf_jacobian_step = M_PI / 180.0;
-    ft_couple_options_default(&o->opt);
+    ft_case c;
+    ft_case_keys_defaults(&c);
+    *o = c.coupling;
 }
 
 void ft_couple_options_default(ft_couple_options *o)
 {
-    o->max_iterations = 8;
-    o->var_tol = 0.05 * M_PI / 180.0;
-    o->force_tol = 0.01;
-    o->moment_tol = 0.01;
-    o->delta_tol = 0.02;
-    o->relaxation = 1.0;
-    o->qref = FT_QREF_CYCLE;
-    o->q_floor = 0.05;
+    ft_case c;
+    ft_case_keys_defaults(&c);
+    *o = c.coupling.opt;
+}
+
+/* What the loop needs: iterations that fit the history, relaxation in
+ * (0, 1], tolerances >= 0 (0: that test never passes), a positive q
+ * floor, a known q_ref. */
+ft_status ft_couple_options_check(const ft_couple_options *o, ft_error *err)
+{
+    if (!o)
+        return ft_error_set(err, FT_EINVAL, "ft_couple_options_check: NULL options");
+    ft_status st = ft_option_choice("coupling", "q_ref", (int)o->qref, FT_QREF_COUNT, err);
+    if (st != FT_OK)
+        return st;
+    const ft_option_range r[] = {
+        {"max_iterations", o->max_iterations, 1.0, FT_COUPLE_MAX_ITERATIONS, 0},
+        {"relaxation", o->relaxation, 0.0, 1.0, FT_LO_OPEN},
+        {"var_tol", o->var_tol, 0.0, HUGE_VAL, 0},
+        {"force_tol", o->force_tol, 0.0, HUGE_VAL, 0},
+        {"moment_tol", o->moment_tol, 0.0, HUGE_VAL, 0},
+        {"delta_tol", o->delta_tol, 0.0, HUGE_VAL, 0},
+        {"q_floor", o->q_floor, 0.0, HUGE_VAL, FT_LO_OPEN},
+    };
+    return ft_option_ranges("coupling", r, (int)(sizeof r / sizeof *r), err);
+}
+
+/* [coupling] as a whole: known solver and fit, the loop's options, a
+ * positive time limit and Jacobian step, external_samples >= 0. */
+ft_status ft_coupling_options_check(const ft_coupling_options *o, ft_error *err)
+{
+    if (!o)
+        return ft_error_set(err, FT_EINVAL, "ft_coupling_options_check: NULL options");
+    ft_status st = ft_option_choice("coupling", "solver", (int)o->solver, FT_HF_COUNT, err);
+    if (st == FT_OK)
+        st = ft_option_choice("coupling", "qs_coefficients", (int)o->qs_fit, FT_COEF_COUNT, err);
+    if (st == FT_OK)
+        st = ft_couple_options_check(&o->opt, err);
+    if (st != FT_OK)
+        return st;
+    const ft_option_range r[] = {
+        {"command_timeout", o->command_timeout, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"external_samples", o->external_samples, 0.0, HUGE_VAL, 0},
+        {"hf_jacobian_step", o->hf_jacobian_step, 0.0, HUGE_VAL, FT_LO_OPEN},
+    };
+    return ft_option_ranges("coupling", r, (int)(sizeof r / sizeof *r), err);
 }
 
 static double now(void)
@@ -108,11 +147,10 @@ ft_status ft_couple_continue(ft_aero_model *qs, ft_aero_model *hf, const ft_vehi
                              ft_couple_result *res, ft_error *err)
 {
     memset(res, 0, sizeof *res);
+    ft_status st0 = ft_couple_options_check(opt, err);
+    if (st0 != FT_OK)
+        return res->status = st0;
     int max_it = opt->max_iterations;
-    if (max_it < 1 || max_it > (int)(sizeof res->history / sizeof *res->history))
-        return res->status = ft_error_set(err, FT_ERANGE, "coupling: max_iterations in [1, 64]");
-    if (!(opt->relaxation > 0.0 && opt->relaxation <= 1.0))
-        return res->status = ft_error_set(err, FT_ERANGE, "coupling: relaxation in (0, 1]");
     int n = topt->samples;
     ft_cycle_loads *Lhf = NULL, *Lqs = NULL;
     ft_delta *delta = NULL, *prev_delta = NULL;

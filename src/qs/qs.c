@@ -11,7 +11,9 @@
 
 #include <gsl/gsl_integration.h>
 
+#include "case/case_keys.h"
 #include "core/linalg.h"
+#include "core/option_check.h"
 #include "flaptrim/qs.h"
 #include "model/aero_private.h"
 #include "qs/body_aero.h"
@@ -37,20 +39,38 @@ const char *ft_inflow_name(ft_inflow_model m)
     return (m >= 0 && m < FT_INFLOW_COUNT) ? inflow_names[m] : NULL;
 }
 
+/* The [qs] keys' defaults, whose one home is the key table. */
 void ft_qs_options_default(ft_qs_options *opt)
 {
-    opt->variant = FT_QS_BLADE_ELEMENT;
-    opt->fit = FT_COEF_DEFAULT;
-    opt->translational = 1;
-    opt->rotational = 1;
-    opt->added_mass = 1;
-    opt->added_mass_form = FT_ADDED_MASS_IMPULSE;
-    opt->inflow = FT_INFLOW_NONE;
-    opt->induced_factor = 1.0;
-    opt->strips = 20;
+    ft_case c;
+    ft_case_keys_defaults(&c);
+    *opt = c.qs;
 }
 
 enum { QS_MAX_STRIPS = 1000, INFLOW_MAX_ITER = 100 };
+
+/* Known model, fit, added-mass form and inflow; 1..QS_MAX_STRIPS strips; a
+ * finite positive induced factor. */
+ft_status ft_qs_options_check(const ft_qs_options *o, ft_error *err)
+{
+    if (!o)
+        return ft_error_set(err, FT_EINVAL, "ft_qs_options_check: NULL options");
+    ft_status st = ft_option_choice("qs", "model", (int)o->variant, FT_QS_VARIANT_COUNT, err);
+    if (st == FT_OK)
+        st = ft_option_choice("qs", "coefficients", (int)o->fit, FT_COEF_COUNT, err);
+    if (st == FT_OK)
+        st = ft_option_choice("qs", "added_mass_form", (int)o->added_mass_form,
+                              FT_ADDED_MASS_COUNT, err);
+    if (st == FT_OK)
+        st = ft_option_choice("qs", "inflow", (int)o->inflow, FT_INFLOW_COUNT, err);
+    if (st != FT_OK)
+        return st;
+    const ft_option_range r[] = {
+        {"strips", o->strips, 1.0, QS_MAX_STRIPS, 0},
+        {"induced_factor", o->induced_factor, 0.0, HUGE_VAL, FT_LO_OPEN | FT_HI_OPEN},
+    };
+    return ft_option_ranges("qs", r, (int)(sizeof r / sizeof *r), err);
+}
 
 typedef struct {
     ft_qs_options opt;
@@ -449,15 +469,9 @@ ft_status ft_qs_create(const ft_qs_options *opt, ft_aero_model **out, ft_error *
         o = *opt;
     else
         ft_qs_options_default(&o);
-    if (o.strips < 1 || o.strips > QS_MAX_STRIPS)
-        return ft_error_set(err, FT_ERANGE, "qs strips must lie in [1, %d] (got %d)",
-                            QS_MAX_STRIPS, o.strips);
-    if (o.variant < 0 || o.variant >= FT_QS_VARIANT_COUNT || o.fit < 0 ||
-        o.fit >= FT_COEF_COUNT || o.inflow < 0 || o.inflow >= FT_INFLOW_COUNT ||
-        o.added_mass_form < 0 || o.added_mass_form >= FT_ADDED_MASS_COUNT)
-        return ft_error_set(err, FT_EINVAL, "qs options name an unknown model, fit or inflow");
-    if (!(isfinite(o.induced_factor) && o.induced_factor > 0.0))
-        return ft_error_set(err, FT_ERANGE, "qs induced_factor must be > 0");
+    ft_status st = ft_qs_options_check(&o, err);
+    if (st != FT_OK)
+        return st;
     qs_state *q = calloc(1, sizeof *q);
     if (!q)
         return ft_error_set(err, FT_ENOMEM, "out of memory creating the QS model");

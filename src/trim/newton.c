@@ -295,11 +295,11 @@ ft_status ft_trim_solve(ft_aero_model *m, const ft_vehicle *veh, const ft_flight
     res->status = FT_EINVAL;
     if (!m || !veh || !flight || !guess || !opt)
         return ft_error_set(err, FT_EINVAL, "ft_trim_solve: NULL argument");
-    if (opt->max_iterations < 1 || opt->max_iterations >= FT_TRIM_MAX_HISTORY ||
-        !(opt->tolerance > 0.0) || !(opt->fd_step > 0.0) || !(opt->max_step > 0.0))
-        return ft_error_set(err, FT_EINVAL, "trim options out of range");
+    ft_status st = ft_trim_options_check(opt, err);
+    if (st != FT_OK)
+        return res->status = st;
     trim_ctx c;
-    ft_status st = begin(&c, m, veh, flight, guess, opt, res, err);
+    st = begin(&c, m, veh, flight, guess, opt, res, err);
     if (st != FT_OK)
         return st;
 
@@ -406,10 +406,11 @@ ft_status ft_trim_jacobian(ft_aero_model *m, const ft_vehicle *veh, const ft_fli
     res->status = FT_EINVAL;
     if (!m || !veh || !flight || !kin || !opt)
         return ft_error_set(err, FT_EINVAL, "ft_trim_jacobian: NULL argument");
-    if (!(opt->fd_step > 0.0) || opt->samples < 1)
-        return ft_error_set(err, FT_EINVAL, "trim options out of range");
+    ft_status st = ft_trim_options_check(opt, err);
+    if (st != FT_OK)
+        return res->status = st;
     trim_ctx c;
-    ft_status st = begin(&c, m, veh, flight, kin, opt, res, err);
+    st = begin(&c, m, veh, flight, kin, opt, res, err);
     if (st != FT_OK)
         return st;
     double x[FT_TRIM_MAX_UNKNOWNS] = {0}, r6[6] = {0}, J[6][6] = {{0}};

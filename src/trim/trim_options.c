@@ -4,6 +4,11 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "case/case_keys.h"
+#include "core/option_check.h"
+#include "flaptrim/status.h"
+#include "flaptrim/trim.h"
+
 static const char *const var_names[FT_TRIM_VAR_COUNT] = {"phi_max", "phi_off", "beta",
                                                          "alpha_mid", "body_pitch"};
 static const char *const eq_names[FT_TRIM_EQ_COUNT] = {"auto", "longitudinal", "full"};
@@ -18,20 +23,33 @@ const char *ft_trim_equations_name(ft_trim_equations e)
     return (e >= 0 && e < FT_TRIM_EQ_COUNT) ? eq_names[e] : NULL;
 }
 
+/* The [trim] keys' defaults, whose one home is the key table. */
 void ft_trim_options_default(ft_trim_options *opt)
 {
-    const double deg = M_PI / 180.0;
-    opt->equations = FT_TRIM_EQ_AUTO;
-    opt->n_vars = 3;
-    opt->vars[0] = FT_TRIM_PHI_MAX;
-    opt->vars[1] = FT_TRIM_PHI_OFF;
-    opt->vars[2] = FT_TRIM_BETA;
-    opt->samples = 100;
-    opt->tolerance = 1e-10;
-    opt->max_iterations = 50;
-    opt->fd_step = 0.01 * deg;
-    opt->max_step = 10.0 * deg;
-    opt->phi_sum_limit = 90.0 * deg;
-    opt->beta_limit = 70.0 * deg;
-    opt->body_pitch_limit = 60.0 * deg;
+    ft_case c;
+    ft_case_keys_defaults(&c);
+    *opt = c.trim;
+}
+
+/* What the solver needs (the case file's ranges are narrower): a known
+ * equation set, at least one phase, iterations that fit the history,
+ * positive tolerance, steps and bounds. */
+ft_status ft_trim_options_check(const ft_trim_options *o, ft_error *err)
+{
+    if (!o)
+        return ft_error_set(err, FT_EINVAL, "ft_trim_options_check: NULL options");
+    ft_status st = ft_option_choice("trim", "equations", (int)o->equations, FT_TRIM_EQ_COUNT, err);
+    if (st != FT_OK)
+        return st;
+    const ft_option_range r[] = {
+        {"samples", o->samples, 1.0, HUGE_VAL, 0},
+        {"max_iterations", o->max_iterations, 1.0, FT_TRIM_MAX_HISTORY, FT_HI_OPEN},
+        {"tolerance", o->tolerance, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"fd_step", o->fd_step, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"max_step", o->max_step, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"phi_sum_limit", o->phi_sum_limit, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"beta_limit", o->beta_limit, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"body_pitch_limit", o->body_pitch_limit, 0.0, HUGE_VAL, FT_LO_OPEN},
+    };
+    return ft_option_ranges("trim", r, (int)(sizeof r / sizeof *r), err);
 }
