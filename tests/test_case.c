@@ -117,7 +117,9 @@ static int same_field(const ft_case_key *k, const ft_case *a, const ft_case *b)
     return 1;
 }
 
-/* Every default_text, parsed through the table, gives ft_case_default's value. */
+/* Every default_text parses through the table (ft_case_keys_defaults, the
+ * defaults' home, would leave a key that does not at zero) and gives
+ * ft_case_default's value. */
 static void test_defaults_match_table(void **state)
 {
     (void)state;

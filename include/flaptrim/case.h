@@ -60,7 +60,8 @@ typedef struct {
     ft_output_options output;
 } ft_case;
 
-/* All defaults (the baseline vehicle of docs/case-file.md). */
+/* All defaults (the baseline vehicle of docs/case-file.md): every key's
+ * default text in the key table, read as if written in a case file. */
 void ft_case_default(ft_case *c);
 
 /* Read `path`, then apply the overrides ("section.key=value", same
@@ -91,7 +92,9 @@ ft_status ft_case_get_number(const ft_case *c, const char *section_key, double *
                              ft_error *err);
 
 /* Cross-key checks after all values are read (e.g. root offset < length,
- * phi_max + |phi_off| <= limit). Called by ft_case_load and ft_case_set. */
+ * phi_max + |phi_off| <= limit), then every module's *_options_check on its
+ * options, each refusal blamed on its key. Called by ft_case_load and
+ * ft_case_set. */
 ft_status ft_case_check(const ft_case *c, ft_error *err);
 
 /* An error about the case that blames one of `keys` ("a|b|c", e.g.

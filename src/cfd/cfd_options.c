@@ -75,16 +75,16 @@ static ft_status check_output(const ft_cfd_options *o, ft_error *err)
         double p = o->field_phases[i];
         if (!(p >= 0.0 && p < 1.0))
             return ft_option_refuse(FT_ERANGE, "cfd", "field_phases", err,
-                                    "field phase %g is not in [0, 1)", p);
+                                    "field_phases has %g, not in [0, 1)", p);
         for (int j = 0; j < i; j++)
             if (o->field_phases[j] == p)
                 return ft_option_refuse(FT_ERANGE, "cfd", "field_phases", err,
-                                        "field phase %g is listed twice", p);
+                                        "field_phases lists %g twice", p);
     }
     for (int i = 0; i < o->n_inflow_planes; i++)
         if (!isfinite(o->inflow_planes[i]))
             return ft_option_refuse(FT_ERANGE, "cfd", "inflow_planes", err,
-                                    "inflow plane distance is not finite");
+                                    "inflow_planes has a distance that is not finite");
     return FT_OK;
 }
 

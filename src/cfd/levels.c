@@ -59,7 +59,7 @@ ft_status ft_cfd_levels_options_check(const ft_cfd_levels_options *o, ft_error *
     if (st == FT_OK)
         st = ft_option_in("cfd", "formal_order", o->rich.p_formal, 0.0, HUGE_VAL, FT_LO_OPEN, err);
     if (st == FT_OK && !(o->rich.p_lo > 0.0 && o->rich.p_hi > o->rich.p_lo))
-        st = ft_option_refuse(FT_ERANGE, "cfd", "levels", err,
+        st = ft_option_refuse(FT_ERANGE, "cfd", "", err, /* the band is no key */
                               "the order band needs 0 < p_lo < p_hi (got %g, %g)", o->rich.p_lo,
                               o->rich.p_hi);
     return st;
