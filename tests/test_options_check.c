@@ -301,6 +301,60 @@ static void test_case_runs_module_checks(void **state)
     assert_non_null(strstr(err.message, "max_cycles (4) must be at least min_cycles (6)"));
 }
 
+/* The key table's ranges lie inside the modules' checks: both ends of every
+ * number and integer key of a module's options pass every check (rules
+ * across two fields, named "a|b", aside), so a case the table accepts is
+ * one its modules run. */
+static ft_status module_checks(const ft_case *c, ft_error *err)
+{
+    ft_status st = ft_qs_options_check(&c->qs, err);
+    if (st == FT_OK)
+        st = ft_trim_options_check(&c->trim, err);
+    if (st == FT_OK)
+        st = ft_cfd_options_check(&c->cfd, err);
+    if (st == FT_OK)
+        st = ft_cfd_levels_options_check(&c->cfd_levels, err);
+    if (st == FT_OK)
+        st = ft_coupling_options_check(&c->coupling, err);
+    return st;
+}
+
+static void test_table_ranges_pass_checks(void **state)
+{
+    (void)state;
+    const size_t from = offsetof(ft_case, qs), to = offsetof(ft_case, output);
+    assert_true(offsetof(ft_case, trim) > from && offsetof(ft_case, coupling) < to);
+    int tried = 0;
+    for (int i = 0; i < ft_case_keys_size(); i++) {
+        const ft_case_key *k = ft_case_keys_at(i);
+        if (k->scope != FT_SCOPE_CASE || k->offset < from || k->offset >= to ||
+            (k->type != FT_KEY_NUMBER && k->type != FT_KEY_INTEGER))
+            continue;
+        for (int end = 0; end < 2; end++) {
+            double v = end ? k->max : k->min;
+            if (k->open & (end ? FT_HI_OPEN : FT_LO_OPEN))
+                v = nextafter(v, end ? -HUGE_VAL : HUGE_VAL);
+            if (k->type == FT_KEY_INTEGER)
+                v = end ? floor(v) : ceil(v);
+            ft_case c;
+            ft_case_default(&c);
+            void *field = (char *)&c + k->offset;
+            if (k->type == FT_KEY_NUMBER)
+                *(double *)field = v;
+            else
+                *(int *)field = (int)v;
+            ft_error err;
+            ft_error_clear(&err);
+            ft_status st = module_checks(&c, &err);
+            if (st != FT_OK && !strchr(err.key, '|'))
+                fail_msg("%s.%s = %.17g (table range %s) is refused: %s", k->info.section,
+                         k->info.key, v, k->info.range_text, err.message);
+            tried++;
+        }
+    }
+    assert_true(tried >= 2 * 40);
+}
+
 /* The modules' defaults are the key table's: each struct equals that part
  * of ft_case_keys_defaults, field for field, and ft_case_default adds only
  * what no key sets. */
@@ -355,6 +409,7 @@ int main(void)
         cmocka_unit_test(test_cfd_check),
         cmocka_unit_test(test_cfd_levels_check),
         cmocka_unit_test(test_case_runs_module_checks),
+        cmocka_unit_test(test_table_ranges_pass_checks),
         cmocka_unit_test(test_defaults_from_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
