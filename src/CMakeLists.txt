@@ -1,6 +1,7 @@
 # libflaptrim: one list per module; the CLI is a thin program on top.
 set(FT_CORE core/status.c core/units.c core/option_check.c)
-set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c case/suggest.c case/case_hash.c)
+set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c case/suggest.c
+    case/case_hash.c)
 set(FT_MODEL model/planform.c model/vehicle.c model/kinematics.c model/flight.c)
 set(FT_AERO model/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
 set(FT_TRIM trim/trim_options.c trim/equations.c trim/newton.c trim/sweep.c trim/uncertainty.c)
@@ -10,9 +11,9 @@ set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
 set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c io/loads_io.c io/h5fields.c io/checkpoint.c
   io/kinematics_file.c io/airloads_file.c)
-set(FT_CFD cfd/cfd_options.c cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
+set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
-  cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
+  cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
   validate/wing.c validate/flap.c validate/hover.c validate/insect.c)

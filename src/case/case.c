@@ -513,11 +513,11 @@ static ft_status apply_assignment_from(ft_case *c, const char *assignment, const
     ft_case_where o = {"--set", 0, assignment ? assignment : "(null)"};
     const char *eq = assignment ? strchr(assignment, '=') : NULL;
     char section[SECTION_CAP], key[KEY_CAP + 1];
-    if (!eq || !ft_case_split_name(assignment, (size_t)(eq - assignment), section, sizeof section, key,
-                           sizeof key))
+    if (!eq || !ft_case_split_name(assignment, (size_t)(eq - assignment), section,
+                                   sizeof section, key, sizeof key))
         return ft_case_report(err, &o, FT_EPARSE, NULL,
-                      "expected section.key=value, e.g. --set wing.length=3mm or "
-                      "--set kinematics.left.phi_max=50deg");
+                              "expected section.key=value, e.g. --set wing.length=3mm or "
+                              "--set kinematics.left.phi_max=50deg");
     char fk[FT_ERROR_KEY_LEN];
     ft_case_full_key(fk, sizeof fk, section, key);
     if (!ft_case_section_known(section)) {
@@ -620,8 +620,10 @@ ft_status ft_case_get_number(const ft_case *c, const char *section_key, double *
         return ft_error_set(err, FT_EINVAL, "ft_case_get_number: NULL argument");
     char section[SECTION_CAP], key[KEY_CAP + 1];
     ft_case_where o = {NULL, 0, NULL};
-    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key, sizeof key))
-        return ft_case_report(err, &o, FT_EKEY, section_key, "expected section.key, e.g. wing.length");
+    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key,
+                            sizeof key))
+        return ft_case_report(err, &o, FT_EKEY, section_key,
+                              "expected section.key, e.g. wing.length");
     if (!ft_case_section_known(section))
         return ft_case_unknown_section(err, &o, section);
     const ft_case_key *k = ft_case_key_find(section, key);

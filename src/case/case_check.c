@@ -29,7 +29,8 @@ enum { SECTION_CAP = FT_CASE_SECTION_CAP, KEY_CAP = FT_CASE_KEY_CAP };
 static int origin_of(const ft_case *c, const char *section_key)
 {
     char section[SECTION_CAP], key[KEY_CAP + 1];
-    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key, sizeof key))
+    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key,
+                            sizeof key))
         return 0;
     const ft_case_key *k = ft_case_key_find(section, key);
     if (!k)
@@ -41,13 +42,6 @@ static int origin_of(const ft_case *c, const char *section_key)
     int line = c->origin.line[i][slot];
     return line != 0 || slot == 0 ? line : c->origin.line[i][0];
 }
-
-static ft_status blame(ft_error *err, const ft_case *c, ft_status code, const char *keys,
-                       const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 5, 6)))
-#endif
-    ;
 
 static ft_status blame_text(ft_error *err, const ft_case *c, ft_status code, const char *keys,
                             const char *body)
@@ -89,17 +83,6 @@ static ft_status blame_text(ft_error *err, const ft_case *c, ft_status code, con
     return ft_error_set_at(err, code, file, line > 0 ? line : 0, key, "%s", body);
 }
 
-static ft_status blame(ft_error *err, const ft_case *c, ft_status code, const char *keys,
-                       const char *fmt, ...)
-{
-    char body[FT_ERROR_MSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    return blame_text(err, c, code, keys, body);
-}
-
 ft_status ft_case_blame(const ft_case *c, ft_status code, const char *keys, ft_error *err,
                         const char *fmt, ...)
 {
@@ -127,35 +110,37 @@ static ft_status check_chord_table(const ft_case *c, ft_error *err)
     const ft_wing_spec *w = &c->vehicle.wing;
     int ne = table_length(w->table_eta), nc = table_length(w->table_chord);
     if (ne == 0 || nc == 0)
-        return blame(err, c, FT_EKEY,
-                     ne == 0 ? "wing.planform|wing.chord_values" : "wing.planform|wing.chord_eta",
-                     "planform = table needs both wing.chord_eta and wing.chord_values");
+        return ft_case_blame(c, FT_EKEY,
+                             ne == 0 ? "wing.planform|wing.chord_values"
+                                     : "wing.planform|wing.chord_eta",
+                             err,
+                             "planform = table needs both wing.chord_eta and wing.chord_values");
     if (ne != nc)
-        return blame(err, c, FT_ERANGE, "wing.chord_values|wing.chord_eta",
-                     "chord_eta has %d points but chord_values has %d; give one chord per "
-                     "station",
-                     ne, nc);
+        return ft_case_blame(c, FT_ERANGE, "wing.chord_values|wing.chord_eta", err,
+                       "chord_eta has %d points but chord_values has %d; give one chord per "
+                       "station",
+                       ne, nc);
     if (ne < 2)
-        return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                     "a chord table needs at least 2 points (got %d)", ne);
+        return ft_case_blame(c, FT_ERANGE, "wing.chord_eta", err,
+                       "a chord table needs at least 2 points (got %d)", ne);
     if (w->table_eta[0] != 0.0 || w->table_eta[ne - 1] != 1.0)
-        return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                     "chord_eta must start at 0 and end at 1 (got %g ... %g)", w->table_eta[0],
-                     w->table_eta[ne - 1]);
+        return ft_case_blame(c, FT_ERANGE, "wing.chord_eta", err,
+                       "chord_eta must start at 0 and end at 1 (got %g ... %g)", w->table_eta[0],
+                       w->table_eta[ne - 1]);
     double sum = 0.0;
     for (int i = 0; i < ne; i++) {
         if (i > 0 && !(w->table_eta[i] > w->table_eta[i - 1]))
-            return blame(err, c, FT_ERANGE, "wing.chord_eta",
-                         "chord_eta must increase strictly: element %d (%g) follows %g", i + 1,
-                         w->table_eta[i], w->table_eta[i - 1]);
+            return ft_case_blame(c, FT_ERANGE, "wing.chord_eta", err,
+                           "chord_eta must increase strictly: element %d (%g) follows %g", i + 1,
+                           w->table_eta[i], w->table_eta[i - 1]);
         if (w->table_chord[i] < 0.0)
-            return blame(err, c, FT_ERANGE, "wing.chord_values",
-                         "chord_values must be >= 0: element %d is %g", i + 1,
-                         w->table_chord[i]);
+            return ft_case_blame(c, FT_ERANGE, "wing.chord_values", err,
+                           "chord_values must be >= 0: element %d is %g", i + 1,
+                           w->table_chord[i]);
         sum += w->table_chord[i];
     }
     if (!(sum > 0.0))
-        return blame(err, c, FT_ERANGE, "wing.chord_values", "chord_values are all zero");
+        return ft_case_blame(c, FT_ERANGE, "wing.chord_values", err, "chord_values are all zero");
     return FT_OK;
 }
 
@@ -173,21 +158,21 @@ static ft_status check_trim_bounds(const ft_case *c, ft_error *err)
         if (sum > t->phi_sum_limit) {
             snprintf(keys, sizeof keys, "%s.phi_max|%s.phi_off|trim.phi_sum_limit", section[w],
                      section[w]);
-            return blame(err, c, FT_ERANGE, keys,
-                         "phi_max + |phi_off| = %g deg exceeds trim.phi_sum_limit = %g deg",
-                         sum / DEG, t->phi_sum_limit / DEG);
+            return ft_case_blame(c, FT_ERANGE, keys, err,
+                           "phi_max + |phi_off| = %g deg exceeds trim.phi_sum_limit = %g deg",
+                           sum / DEG, t->phi_sum_limit / DEG);
         }
         if (fabs(m->beta) > t->beta_limit) {
             snprintf(keys, sizeof keys, "%s.beta|trim.beta_limit", section[w]);
-            return blame(err, c, FT_ERANGE, keys,
-                         "|beta| = %g deg exceeds trim.beta_limit = %g deg",
-                         fabs(m->beta) / DEG, t->beta_limit / DEG);
+            return ft_case_blame(c, FT_ERANGE, keys, err,
+                           "|beta| = %g deg exceeds trim.beta_limit = %g deg",
+                           fabs(m->beta) / DEG, t->beta_limit / DEG);
         }
     }
     if (fabs(c->flight.body_pitch) > t->body_pitch_limit)
-        return blame(err, c, FT_ERANGE, "flight.body_pitch|trim.body_pitch_limit",
-                     "|body_pitch| = %g deg exceeds trim.body_pitch_limit = %g deg",
-                     fabs(c->flight.body_pitch) / DEG, t->body_pitch_limit / DEG);
+        return ft_case_blame(c, FT_ERANGE, "flight.body_pitch|trim.body_pitch_limit", err,
+                       "|body_pitch| = %g deg exceeds trim.body_pitch_limit = %g deg",
+                       fabs(c->flight.body_pitch) / DEG, t->body_pitch_limit / DEG);
     return FT_OK;
 }
 
@@ -197,19 +182,19 @@ static ft_status check_external(const ft_case *c, ft_error *err)
 {
     const ft_coupling_options *cp = &c->coupling;
     if (cp->solver == FT_HF_EXTERNAL && !cp->command[0])
-        return blame(err, c, FT_EKEY, "coupling.solver|coupling.command",
-                     "solver = external needs a command, e.g. command = ./my_cfd --in "
-                     "{kinematics} --out {airloads} (docs/coupling.md)");
+        return ft_case_blame(c, FT_EKEY, "coupling.solver|coupling.command", err,
+                       "solver = external needs a command, e.g. command = ./my_cfd --in "
+                       "{kinematics} --out {airloads} (docs/coupling.md)");
     if (cp->command[0]) {
         ft_error e;
         ft_status st = ft_external_check_command(cp->command, &e);
         if (st != FT_OK)
-            return blame(err, c, st, "coupling.command", "%s", e.message);
+            return ft_case_blame(c, st, "coupling.command", err, "%s", e.message);
     }
     if (cp->external_samples != 0 && cp->external_samples < FT_EXTERNAL_MIN_SAMPLES)
-        return blame(err, c, FT_ERANGE, "coupling.external_samples",
-                     "external_samples = %d: give 0 (trim.samples) or at least %d",
-                     cp->external_samples, FT_EXTERNAL_MIN_SAMPLES);
+        return ft_case_blame(c, FT_ERANGE, "coupling.external_samples", err,
+                       "external_samples = %d: give 0 (trim.samples) or at least %d",
+                       cp->external_samples, FT_EXTERNAL_MIN_SAMPLES);
     return FT_OK;
 }
 
@@ -244,10 +229,10 @@ static ft_status check_derived(const ft_case *c, const ft_vehicle *veh, ft_error
     };
     for (size_t i = 0; i < sizeof d / sizeof *d; i++)
         if (!isfinite(d[i].v) || !representable(d[i].v))
-            return blame(err, c, FT_ERANGE, d[i].keys,
-                         "the %s derived from this value is %g, outside the range flaptrim "
-                         "computes with (0 or %g to %g in SI units)",
-                         d[i].name, d[i].v, FT_UNITS_TINY, FT_UNITS_HUGE);
+            return ft_case_blame(c, FT_ERANGE, d[i].keys, err,
+                           "the %s derived from this value is %g, outside the range flaptrim "
+                           "computes with (0 or %g to %g in SI units)",
+                           d[i].name, d[i].v, FT_UNITS_TINY, FT_UNITS_HUGE);
     return FT_OK;
 }
 
@@ -283,7 +268,7 @@ static ft_status check_modules(const ft_case *c, ft_error *err)
     size_t ns = strlen(section);
     if (strncmp(why, section, ns) == 0 && strncmp(why + ns, ": ", 2) == 0)
         why += ns + 2;
-    return blame(err, c, st, keys[0] ? keys : section, "%s", why);
+    return ft_case_blame(c, st, keys[0] ? keys : section, err, "%s", why);
 }
 
 /* A message from the model code, prefixed with the case file name. */
@@ -308,29 +293,29 @@ ft_status ft_case_check(const ft_case *c, ft_error *err)
     const char *file = c->source[0] ? c->source : NULL;
     const ft_wing_spec *w = &c->vehicle.wing;
     if (!(w->root_offset < w->length))
-        return blame(err, c, FT_ERANGE, "wing.root_offset|wing.length",
-                     "root_offset (%g mm) must be less than the wing length (%g mm)",
-                     w->root_offset / MM, w->length / MM);
+        return ft_case_blame(c, FT_ERANGE, "wing.root_offset|wing.length", err,
+                       "root_offset (%g mm) must be less than the wing length (%g mm)",
+                       w->root_offset / MM, w->length / MM);
     if (w->kind == FT_PLANFORM_TABLE) {
         ft_status st = check_chord_table(c, err);
         if (st != FT_OK)
             return st;
     }
     if (c->vehicle.body.diameter > c->vehicle.body.length)
-        return blame(err, c, FT_ERANGE, "body.diameter|body.length",
-                     "body diameter (%g mm) exceeds its length (%g mm): the body is a prolate "
-                     "ellipsoid along x",
-                     c->vehicle.body.diameter / MM, c->vehicle.body.length / MM);
+        return ft_case_blame(c, FT_ERANGE, "body.diameter|body.length", err,
+                       "body diameter (%g mm) exceeds its length (%g mm): the body is a prolate "
+                       "ellipsoid along x",
+                       c->vehicle.body.diameter / MM, c->vehicle.body.length / MM);
     ft_status st = check_trim_bounds(c, err);
     if (st != FT_OK)
         return st;
     static const char *const n_key[3] = {"cfd.nx", "cfd.ny", "cfd.nz"};
     for (int a = 0; a < 3; a++)
         if (c->cfd.n[a] > 0 && c->cfd.n[a] < 8)
-            return blame(err, c, FT_ERANGE, n_key[a],
-                         "%s = %d: a grid needs at least 8 points (0: from "
-                         "cfd.points_per_chord)",
-                         n_key[a], c->cfd.n[a]);
+            return ft_case_blame(c, FT_ERANGE, n_key[a], err,
+                           "%s = %d: a grid needs at least 8 points (0: from "
+                           "cfd.points_per_chord)",
+                           n_key[a], c->cfd.n[a]);
     st = check_external(c, err);
     if (st != FT_OK)
         return st;

@@ -74,7 +74,7 @@ ft_status ft_case_unknown_section(ft_error *err, const ft_case_where *o, const c
     if (best)
         return ft_case_report(err, o, FT_EKEY, shown, "unknown section; did you mean [%s]?", best);
     return ft_case_report(err, o, FT_EKEY, shown, "unknown section (sections: %s)",
-                  sections_text(list, sizeof list));
+                          sections_text(list, sizeof list));
 }
 
 static int key_valid_in(const ft_case_key *k, const char *section)
@@ -97,19 +97,19 @@ ft_status ft_case_unknown_key(ft_error *err, const ft_case_where *o, const char 
             continue;
         if (ft_case_section_wings(section) && strcmp(k->info.section, "kinematics") == 0)
             return ft_case_report(err, o, FT_EKEY, fk,
-                          "key '%s' is shared by both wings; it belongs in [kinematics]", key);
+                                  "key '%s' is shared by both wings; it belongs in [kinematics]", key);
         if (k->scope == FT_SCOPE_WING)
             return ft_case_report(err, o, FT_EKEY, fk,
-                          "unknown key in [%s]: key '%s' belongs in [kinematics] (or "
-                          "[kinematics.right] / [kinematics.left] for one wing)",
-                          section, key);
+                                  "unknown key in [%s]: key '%s' belongs in [kinematics] (or "
+                                  "[kinematics.right] / [kinematics.left] for one wing)",
+                                  section, key);
         size_t used = strlen(where);
         snprintf(where + used, sizeof where - used, "%s[%s]", used ? " or " : "",
                  k->info.section);
     }
     if (where[0])
         return ft_case_report(err, o, FT_EKEY, fk, "unknown key in [%s]: key '%s' belongs in %s",
-                      section, key, where);
+                              section, key, where);
     ft_suggest here, anywhere;
     ft_suggest_init(&here, key);
     ft_suggest_init(&anywhere, key);
@@ -129,13 +129,13 @@ ft_status ft_case_unknown_key(ft_error *err, const ft_case_where *o, const char 
     const char *why_case = here.best_distance == 0 ? " (keys are case-sensitive)" : "";
     if (best)
         return ft_case_report(err, o, FT_EKEY, fk, "unknown key '%s' in [%s]; did you mean '%s'?%s",
-                      key, section, best, why_case);
+                              key, section, best, why_case);
     if (best_any)
         return ft_case_report(err, o, FT_EKEY, fk,
-                      "unknown key '%s' in [%s]; did you mean '%s' in [%s]?", key, section,
-                      best_any->info.key, best_any->info.section);
+                              "unknown key '%s' in [%s]; did you mean '%s' in [%s]?", key, section,
+                              best_any->info.key, best_any->info.section);
     return ft_case_report(err, o, FT_EKEY, fk,
-                  "unknown key '%s' in [%s] ('flaptrim keys' lists every key)", key, section);
+                          "unknown key '%s' in [%s] ('flaptrim keys' lists every key)", key, section);
 }
 
 /* Split "a.b.c" at its last dot into section "a.b" and key "c". */

@@ -68,7 +68,8 @@ static ft_status check_output(const ft_cfd_options *o, ft_error *err)
     if (st != FT_OK)
         return st;
     if (memchr(o->checkpoint_path, '\0', sizeof o->checkpoint_path) == NULL)
-        return ft_option_refuse(FT_EINVAL, "cfd", "checkpoint_path", err, "checkpoint_path is too long");
+        return ft_option_refuse(FT_EINVAL, "cfd", "checkpoint_path", err,
+                                "checkpoint_path is too long");
     if (memchr(o->fields_dir, '\0', sizeof o->fields_dir) == NULL)
         return ft_option_refuse(FT_EINVAL, "cfd", "fields_dir", err, "fields_dir is too long");
     for (int i = 0; i < o->n_field_phases; i++) {
