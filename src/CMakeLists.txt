@@ -3,7 +3,7 @@ set(FT_CORE core/status.c core/units.c)
 set(FT_CASE case/case.c case/case_keys.c case/suggest.c case/case_hash.c)
 set(FT_MODEL model/planform.c model/vehicle.c model/kinematics.c model/flight.c)
 set(FT_AERO model/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
-set(FT_TRIM trim/trim_options.c trim/equations.c trim/newton.c trim/sweep.c trim/uncertainty.c)
+set(FT_TRIM trim/trim_options.c trim/equations.c trim/newton.c trim/uncertainty.c)
 set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c)
 set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize/nested.c
   optimize/simultaneous.c)
@@ -14,6 +14,8 @@ set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/pro
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+# study: above one trim: sweeps, the [coupling] model, resumable coupling (flaptrim/study.h)
+set(FT_STUDY study/sweep.c study/hooks.c study/cfd_prepare.c study/hf_model.c study/couple_store.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
   validate/wing.c validate/flap.c validate/hover.c validate/insect.c)
 
@@ -24,7 +26,7 @@ set(FT_CAPI capi/capi_case.c capi/capi_cycle.c capi/capi_sweep.c capi/capi_stabi
   io/optimize_json.c)
 
 add_library(flaptrim ${FT_CORE} ${FT_CASE} ${FT_MODEL} ${FT_AERO} ${FT_TRIM} ${FT_COUPLE} ${FT_OPTIMIZE} ${FT_STABILITY} ${FT_IO} ${FT_CFD} ${FT_VALIDATE}
-  ${FT_CAPI})
+  ${FT_STUDY} ${FT_CAPI})
 target_include_directories(flaptrim
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -146,7 +148,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/flaptrim DESTINATION ${FLAPTRIM_P
 install(FILES ${PROJECT_BINARY_DIR}/python/_install.py DESTINATION ${FLAPTRIM_PYTHON_INSTALL_DIR}/flaptrim)
 
 add_executable(flaptrim_cli cli/main.c cli/common.c cli/report.c cli/cmd_info.c cli/cmd_qs.c cli/cmd_keys.c cli/cmd_trim.c cli/cmd_sweep.c
-  cli/sweep_output.c cli/cmd_envelope.c cli/cmd_cfd.c cli/cfd_run.c cli/levels_report.c cli/couple_uncertainty.c cli/hf_model.c cli/trim_input.c cli/cmd_couple.c cli/couple_run.c
+  cli/sweep_output.c cli/cmd_envelope.c cli/cmd_cfd.c cli/cfd_run.c cli/levels_report.c cli/couple_uncertainty.c cli/trim_input.c cli/cmd_couple.c cli/couple_run.c
   cli/cmd_validate.c cli/cmd_stability.c cli/sweep_stability.c cli/cmd_optimize.c cli/couple_input.c)
 target_sources(flaptrim_cli PRIVATE cli/wait_policy.c)
 target_compile_definitions(flaptrim_cli PRIVATE FLAPTRIM_VERSION="${PROJECT_VERSION}")

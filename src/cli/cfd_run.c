@@ -1,19 +1,15 @@
 /* Shared set-up of Navier–Stokes runs for the CLI (cli/cfd_run.h). */
 #include "cli/cfd_run.h"
 
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #ifdef FT_CLI_MPI
 #include "flaptrim/cfd_mpi.h"
 #endif
 
-#include "flaptrim/cfd_domain.h"
-#include "flaptrim/cfd_levels.h"
 
 /* One line every 5 s of wall time (and at each cycle's start); notices
  * (where a resumed run started) as they come. */
@@ -80,118 +76,40 @@ void cli_release_stop_signals(cli_signal_guard **g)
     *g = NULL;
 }
 
-/* Physical memory, for refusing runs that cannot fit (0 if unknown). */
-static double physical_bytes(void)
+/* Study lines on stderr: progress as it is, warnings as the CLI's. */
+static void message(void *vctx, ft_study_message kind, const char *line)
 {
-    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
-    return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
+    const cli_cfd_progress *c = vctx;
+    if (c->quiet)
+        return;
+    if (kind == FT_STUDY_WARNING)
+        fprintf(stderr, "flaptrim: warning: %s\n", line);
+    else
+        fprintf(stderr, "%s\n", line);
 }
 
-/* Box, grid, resolution and memory before the run (for an automatic box,
- * the one the case's kinematics need; each evaluation plans its own and
- * says so); refuse what cannot fit, and a box whose sponge reaches the
- * swept volume. */
-static int plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinematics *k,
-                    ft_cfd_options *o, int quiet)
+static ft_status agree(void *ctx, ft_status st, ft_error *err)
 {
-    ft_cfd_options r;
-    ft_cfd_clearance cl;
-    ft_error err;
-    /* levels: the coarsest grid a multiple that refines to integers */
-    const ft_cfd_levels_options *lv = &c->cfd_levels;
-    if (ft_cfd_domain_resolve(o, v, k, ft_cfd_levels_grid_multiple(lv), &r, &cl, &err) != FT_OK)
-        return cli_fail(&err);
-    /* the memory of the finest level, which runs alone */
-    double fine = lv->levels > 1 ? pow(lv->ratio, lv->levels - 1) : 1.0;
-    ft_ns_options so;
-    ft_ns_options_default(&so);
-    for (int a = 0; a < 3; a++) {
-        so.n[a] = (int)lround(r.n[a] * fine);
-        so.length[a] = r.box[a];
-    }
-    if (lv->levels > 1 && !quiet)
-        fprintf(stderr, "cfd: %d grid levels refined by %g, C_eta by the %s rule; the finest "
-                        "is %d x %d x %d\n",
-                lv->levels, lv->ratio, ft_eta_rule_name(lv->eta_rule), so.n[0], so.n[1],
-                so.n[2]);
-    size_t bytes = 0;
-    if (ft_ns_memory_estimate(&so, &bytes, &err) != FT_OK)
-        return cli_fail(&err);
-    double ram = physical_bytes(), cbar = v->wing.mean_chord / v->wing.spec.length;
-    if (!quiet) {
-        char line[512];
-        ft_cfd_domain_describe(&r, &cl, cbar, line, sizeof line);
-        fprintf(stderr, "cfd: %s%s; %.0f MiB\n", o->box[0] == 0.0 ? "automatic " : "", line,
-                (double)bytes / 1048576.0);
-        if (cl.min_gap < o->clearance)
-            fprintf(stderr,
-                    "cfd: warning: the swept volume comes %.3g R from the sponge at the %s %c "
-                    "face, less than cfd.clearance = %.3g R: the loads may depend on the box "
-                    "(docs/validation.md, \"Box independence\")\n",
-                    cl.min_gap, cl.min_side ? "high" : "low", "xyz"[cl.min_axis], o->clearance);
-    }
-    if (ram > 0.0 && (double)bytes > 0.8 * ram) {
-        /* the grid keys, by where they were set; the caller removes the
-         * output directory it made (cli_output_release) */
-        ft_case_blame(c, FT_ERANGE,
-                      "cfd.nx|cfd.ny|cfd.nz|cfd.points_per_chord|cfd.box_x|cfd.box_y|cfd.box_z",
-                      &err,
-                      "the %d x %d x %d grid needs %.1f GiB but this machine has %.1f GiB "
-                      "(at most 80 %% of it is used); use a coarser [cfd] grid",
-                      r.n[0], r.n[1], r.n[2], (double)bytes / 1073741824.0,
-                      ram / 1073741824.0);
-        return cli_fail(&err);
-    }
-    o->memory_limit = ram > 0.0 ? (size_t)(0.8 * ram) : 0;
-    return EXIT_OK;
+    (void)ctx;
+    return cli_mpi_agree(st, err);
 }
 
-/* Checkpoint and field paths under the output directory: an empty
- * checkpoint_path is DIR/checkpoint.h5, a relative one is relative to
- * DIR; fields go to DIR/fields when field_phases are set. */
-static int place_run_files(ft_cfd_options *o, const char *dir)
+void cli_study_hooks(cli_cfd_progress *p, ft_study_hooks *h)
 {
-    char path[FT_PATH_MAX];
-    const char *name = o->checkpoint_path[0] ? o->checkpoint_path : "checkpoint.h5";
-    if (name[0] == '/' ? snprintf(path, sizeof path, "%s", name) >= (int)sizeof path
-                       : cli_path(path, dir, name) != 0) {
-        fprintf(stderr, "flaptrim: error: checkpoint path too long\n");
-        return EXIT_BAD_INPUT;
-    }
-    snprintf(o->checkpoint_path, sizeof o->checkpoint_path, "%s", path);
-    o->fields_dir[0] = '\0';
-    if (o->n_field_phases > 0 && cli_path(o->fields_dir, dir, "fields") != 0) {
-        fprintf(stderr, "flaptrim: error: output path too long\n");
-        return EXIT_BAD_INPUT;
-    }
-    return EXIT_OK;
+    *h = (ft_study_hooks){.ctx = p, .message = message, .stop_requested = cli_stop_requested,
+                          .stop_hint = "Ctrl-C", .cfd_progress = progress,
+                          .comm = cli_mpi_comm(), .rank = cli_mpi_rank(),
+                          .ranks = cli_mpi_size(), .agree = agree};
 }
 
 int cli_cfd_prepare(ft_case *c, const ft_vehicle *v, const char *dir, int resume,
                     cli_cfd_progress *p)
 {
-    ft_cfd_options *o = &c->cfd;
-    o->progress = progress;
-    o->progress_ctx = p;
-    int rc = plan_run(c, v, &c->kinematics, o, p->quiet);
-    if (rc != EXIT_OK)
-        return rc;
-    if (c->vehicle.wing.thickness > 0.0)
-        o->thickness = c->vehicle.wing.thickness / c->vehicle.wing.length;
-    /* the case's identity before the run paths are filled in */
-    o->case_hash = ft_case_run_hash(c);
-    if ((rc = place_run_files(o, dir)) != EXIT_OK)
-        return rc;
-    o->resume = resume;
-    o->comm = cli_mpi_comm(); /* the ranks of mpiexec, or NULL: one process */
-    o->stop_requested = cli_stop_requested;
-    o->stop_ctx = NULL;
-    if (!p->quiet) {
-        fprintf(stderr, "cfd: checkpoints to %s at the end of every cycle", o->checkpoint_path);
-        if (o->checkpoint_every > 0)
-            fprintf(stderr, " and every %d steps", o->checkpoint_every);
-        fprintf(stderr, "; Ctrl-C writes one and stops\n");
-    }
+    ft_study_hooks h;
+    cli_study_hooks(p, &h);
+    ft_error err;
+    if (ft_study_cfd_prepare(c, v, dir, resume, &h, &err) != FT_OK)
+        return cli_fail(&err);
     return EXIT_OK;
 }
 

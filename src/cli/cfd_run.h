@@ -1,12 +1,13 @@
 /* cli/cfd_run.h — what every command that runs the Navier–Stokes solver
- * shares: the plan printed before a run (grid, resolution, memory), the
- * refusal of a grid that does not fit, checkpoint and field paths under
- * the output directory, progress lines and Ctrl-C as "checkpoint and stop". */
+ * shares: the study hooks (flaptrim/study.h) that print the plan of a run
+ * (grid, resolution, memory) and its progress lines and make Ctrl-C mean
+ * "checkpoint and stop", the signal handling behind that, and MPI. */
 #ifndef FT_CLI_CFD_RUN_H
 #define FT_CLI_CFD_RUN_H
 
 #include "cli/common.h"
 #include "flaptrim/cfd_model.h"
+#include "flaptrim/study.h"
 #include "flaptrim/vehicle.h"
 
 typedef struct {
@@ -14,13 +15,16 @@ typedef struct {
     double last_print; /* wall time of the last progress line [s] */
 } cli_cfd_progress;
 
-/* Make c->cfd ready for runs writing under `dir`: print the plan (unless
- * quiet), refuse a grid needing more than 80 % of the physical memory
- * (EXIT_BAD_INPUT), take the plate thickness from [wing] thickness, put an
- * empty or relative checkpoint_path under dir (default DIR/checkpoint.h5)
- * and fields in DIR/fields, fix the case hash (before the paths, so it
- * names the case, not where it runs), set resume and hook up progress
- * (`p`, which must outlive the runs) and the stop flag. Returns EXIT_*. */
+/* The study hooks (flaptrim/study.h) of the CLI: lines on stderr unless
+ * p->quiet (warnings as "flaptrim: warning: ..."), the CFD progress lines
+ * (one every 5 s), Ctrl-C (cli_stop_requested) as the stop request, and
+ * under mpiexec the ranks. `p` must outlive what the hooks are given to. */
+void cli_study_hooks(cli_cfd_progress *p, ft_study_hooks *h);
+
+/* ft_study_cfd_prepare with the CLI's hooks (`p` must outlive the runs):
+ * the plan on stderr, the refusal of a grid needing more than 80 % of the
+ * physical memory, run files under dir, progress and Ctrl-C. Prints the
+ * error and returns EXIT_* on failure. */
 int cli_cfd_prepare(ft_case *c, const ft_vehicle *v, const char *dir, int resume,
                     cli_cfd_progress *p);
 

@@ -304,14 +304,14 @@ int cmd_cfd(int argc, char **argv)
     ft_aero_model *m = NULL;
     ft_cycle_loads *L = NULL, *H = NULL;
     cJSON *extra = NULL;
-    ft_status st = cli_cfd_model_create(&c, &m, &err);
+    ft_status st = ft_study_cfd_model_create(&c, &m, &err);
     if (st == FT_OK)
         st = ft_cycle_loads_create(c.trim.samples, &L, &err);
     cli_signal_guard *sg = cli_catch_stop_signals();
     if (st == FT_OK)
         st = ft_aero_evaluate(m, &v, &c.flight, &c.kinematics, L, &err);
     cli_release_stop_signals(&sg);
-    const ft_cfd_run *run = cli_cfd_run_of(m);
+    const ft_cfd_run *run = ft_study_cfd_run_of(m);
     if (st == FT_OK && run)
         st = step_loads(&c, &v, run, &H, &err);
     if (st != FT_OK) {

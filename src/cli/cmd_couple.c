@@ -4,8 +4,8 @@
 #include <stdlib.h>
 
 #include "cli/commands.h"
+#include "cli/cfd_run.h"
 #include "cli/couple_run.h"
-#include "cli/hf_model.h"
 #include "flaptrim/qs.h"
 
 #define DEG (180.0 / M_PI)
@@ -40,10 +40,11 @@ int cmd_couple(int argc, char **argv)
         return EXIT_FAILURE_OTHER;
     }
     cli_cfd_progress pc = {a.quiet, -1e30};
-    if (ft_qs_create(&c.qs, &qs, &err) != FT_OK)
+    ft_study_hooks h;
+    cli_study_hooks(&pc, &h);
+    if (ft_qs_create(&c.qs, &qs, &err) != FT_OK ||
+        ft_study_hf_model_create(&c, &v, dir, &h, &hf, &err) != FT_OK)
         rc = cli_fail(&err);
-    else
-        rc = cli_hf_model_create(&c, &v, dir, &pc, &hf);
     if (rc == EXIT_OK) {
         cli_signal_guard *sg = cli_catch_stop_signals();
         rc = cli_couple_point(&a, &c, &v, dir, qs, hf, resume, NULL, NULL, out);

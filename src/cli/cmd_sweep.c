@@ -11,7 +11,6 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/couple_run.h"
-#include "cli/hf_model.h"
 #include "cli/sweep_output.h"
 #include "cli/sweep_stability.h"
 #include "io/fsutil.h"
@@ -106,8 +105,10 @@ static int coupled_sweep(const cli_args *a, ft_case *c, const ft_sweep_range *ra
                           ft_delta_create(c->trim.samples, &next, &err) != FT_OK))
         rc = cli_fail(&err);
     cli_cfd_progress pc = {a->quiet, -1e30};
-    if (rc == EXIT_OK)
-        rc = cli_hf_model_create(c, &v, dir, &pc, &hf);
+    ft_study_hooks h;
+    cli_study_hooks(&pc, &h);
+    if (rc == EXIT_OK && ft_study_hf_model_create(c, &v, dir, &h, &hf, &err) != FT_OK)
+        rc = cli_fail(&err);
     for (int i = 0; rc == EXIT_OK && carry && i < carry->n; i++)
         carry->phase[i] = next->phase[i] = (double)i / carry->n;
     int have_carry = 0, failed = 0;

@@ -1,22 +1,9 @@
-/* The CFD model of a case and the report of its grid levels
+/* The report of the grid levels of a CFD levels model
  * (cli/levels_report.h). */
 #include "cli/levels_report.h"
 
 #include <math.h>
 #include <stdio.h>
-
-ft_status cli_cfd_model_create(const ft_case *c, ft_aero_model **m, ft_error *err)
-{
-    if (c->cfd_levels.levels > 1)
-        return ft_cfd_levels_create(&c->cfd, &c->cfd_levels, m, err);
-    return ft_cfd_create(&c->cfd, m, err);
-}
-
-const ft_cfd_run *cli_cfd_run_of(const ft_aero_model *m)
-{
-    const ft_cfd_levels_result *r = ft_cfd_levels_last(m);
-    return r ? r->run[r->levels - 1] : ft_cfd_last_run(m);
-}
 
 /* JSON numbers cannot be NaN: null instead. */
 static cJSON *number(double x) { return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull(); }

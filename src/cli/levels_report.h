@@ -1,5 +1,5 @@
-/* cli/levels_report.h — the CFD model a case asks for (one grid, or the
- * levels of [cfd] levels) and what the CLI reports of its grid study:
+/* cli/levels_report.h — what the CLI reports of the grid study of a CFD
+ * levels model (ft_study_cfd_model_create with [cfd] levels):
  * the convergence table on stderr, "convergence" in summary.json and
  * DIR/convergence.csv (docs/cli.md, "Grid levels"). */
 #ifndef FT_CLI_LEVELS_REPORT_H
@@ -9,12 +9,6 @@
 
 #include "flaptrim/case.h"
 #include "flaptrim/cfd_levels.h"
-
-/* ft_cfd_create, or ft_cfd_levels_create when c->cfd_levels.levels > 1. */
-ft_status cli_cfd_model_create(const ft_case *c, ft_aero_model **m, ft_error *err);
-
-/* The run of the finest grid the model ran (NULL before a run). */
-const ft_cfd_run *cli_cfd_run_of(const ft_aero_model *m);
 
 /* For a levels model after a run: the "convergence" object (per level the
  * grid, dx, C_eta and cycle means; per quantity order, extrapolated value,
