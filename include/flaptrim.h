@@ -1,9 +1,10 @@
 /* flaptrim.h — the whole public API of libflaptrim in one include
  * (DESIGN.md): status codes, geometry and kinematics, the aerodynamic-model
  * contract and its models (QS, CFD, CFD levels, external solver), trim,
- * sweeps, coupling, stability, optimisation, validation, and the flat JSON
- * entry layer. flaptrim/cfd_mpi.h is left out: it needs <mpi.h>; include it
- * yourself in an MPI program. */
+ * sweeps, coupling, studies (the [coupling] model, resumable coupling),
+ * stability, optimisation, validation, and the flat JSON entry layer.
+ * flaptrim/cfd_mpi.h is left out: it needs <mpi.h>; include it yourself in
+ * an MPI program. */
 #ifndef FLAPTRIM_H
 #define FLAPTRIM_H
 
@@ -29,6 +30,7 @@
 #include "flaptrim/trim_options.h"
 #include "flaptrim/trim_uncertainty.h"
 #include "flaptrim/sweep.h"
+#include "flaptrim/study.h"
 #include "flaptrim/couple.h"
 #include "flaptrim/stability.h"
 #include "flaptrim/optimize.h"

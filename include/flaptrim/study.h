@@ -82,7 +82,10 @@ typedef struct {
  *     the paths: it names the case, not where it runs), an empty or
  *     relative checkpoint_path under dir (default DIR/checkpoint.h5),
  *     fields in DIR/fields, `resume`, and the hooks' progress, stop and
- *     communicator (`hooks` and its ctx must outlive the runs).
+ *     communicator (hooks->ctx must outlive the runs; `hooks` itself is
+ *     not kept), reported as the line "cfd: checkpoints to PATH at the
+ *     end of every cycle[ and every N steps][; HINT writes one and stops]"
+ *     (HINT: hooks->stop_hint).
  * FT_EINVAL when a path does not fit. */
 ft_status ft_study_cfd_prepare(ft_case *c, const ft_vehicle *v, const char *dir, int resume,
                                const ft_study_hooks *hooks, ft_error *err);

@@ -3,7 +3,8 @@
  *
  * A sweep varies one numeric case-file key over a range; each point is
  * trimmed starting from the previous converged solution (continuation), so
- * the sweep follows one continuous family of trims. */
+ * the sweep follows one continuous family of trims. Part of the study
+ * layer above the case (src/study/, flaptrim/study.h). */
 #ifndef FLAPTRIM_SWEEP_H
 #define FLAPTRIM_SWEEP_H
 
