@@ -134,7 +134,7 @@ typedef struct {
  * reused. After every iteration, before its files are written, a progress
  * line "couple: iteration k: ..." and `observer` (may be NULL; returning
  * non-FT_OK stops the loop) are called, reused iterations included; `log`
- * is filled as it goes. An external model's files go to dir/iter_K/.
+ * (not NULL) is filled as it goes. An external model's files go to dir/iter_K/.
  * Returns as ft_couple_continue: FT_OK when converged, the loop's status
  * otherwise (with `result` filled as far as it got), e.g. FT_EINTERRUPT
  * when stopped. */
