@@ -2,8 +2,11 @@
  * (DESIGN.md): status codes, geometry and kinematics, the aerodynamic-model
  * contract and its models (QS, CFD, CFD levels, external solver), trim,
  * sweeps, coupling, stability, optimisation, validation, and the flat JSON
- * entry layer. flaptrim/cfd_mpi.h is left out: it needs <mpi.h>; include it
- * yourself in an MPI program. */
+ * entry layer, and the output files (output sets, CSV tables, plots, sweep
+ * files, the validation report). flaptrim/cfd_mpi.h is left out: it needs
+ * <mpi.h>; include it yourself in an MPI program. So are the headers of
+ * JSON trees (flaptrim/json_file.h, loads_io.h, results_json.h): they need
+ * cJSON's include path (pkg-config --cflags flaptrim). */
 #ifndef FLAPTRIM_H
 #define FLAPTRIM_H
 
@@ -36,5 +39,11 @@
 #include "flaptrim/case.h"
 #include "flaptrim/validate.h"
 #include "flaptrim/capi.h"
+
+#include "flaptrim/output.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/plot.h"
+#include "flaptrim/sweep_output.h"
+#include "flaptrim/validate_report.h"
 
 #endif

@@ -9,16 +9,17 @@ set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize
   optimize/simultaneous.c)
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
 set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c io/loads_io.c io/h5fields.c io/checkpoint.c
-  io/kinematics_file.c io/airloads_file.c)
+  io/kinematics_file.c io/airloads_file.c io/cycle_output.c io/sweep_output.c)
 set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
-  validate/wing.c validate/flap.c validate/hover.c validate/insect.c)
+  validate/wing.c validate/flap.c validate/hover.c validate/insect.c validate/report.c
+  validate/report_plots.c)
 
 # capi: the flat JSON entry layer (flaptrim/capi.h) that python/flaptrim calls,
-# and the builders of the commands' JSON and tables it uses (io/results_json.h)
+# and the builders of the commands' JSON and tables it uses (flaptrim/results_json.h)
 set(FT_CAPI capi/capi_case.c capi/capi_cycle.c capi/capi_sweep.c capi/capi_stability.c
   capi/capi_optimize.c io/summary_json.c io/trim_json.c io/sweep_json.c io/stability_json.c
   io/optimize_json.c)
@@ -155,7 +156,9 @@ if(OpenMP_C_FOUND)
   target_compile_definitions(flaptrim_cli PRIVATE FT_CLI_OPENMP)
 endif()
 set_target_properties(flaptrim_cli PROPERTIES OUTPUT_NAME flaptrim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# src/cli: the program's own headers ("common.h"); src/ goes once no CLI file
+# includes a private library header
+target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(flaptrim_cli PRIVATE ${FLAPTRIM_WARNINGS})
 target_link_libraries(flaptrim_cli PRIVATE flaptrim PkgConfig::CJSON)
 if(FLAPTRIM_MPI)

@@ -56,6 +56,12 @@ add_executable(test_umbrella test_umbrella.c)
 target_compile_options(test_umbrella PRIVATE ${FLAPTRIM_WARNINGS})
 target_link_libraries(test_umbrella PRIVATE flaptrim PkgConfig::CMOCKA m)
 add_test(NAME test_umbrella COMMAND test_umbrella)
+# what the program writes, written through the public headers only (no src/)
+add_executable(test_outputs test_outputs.c)
+target_compile_options(test_outputs PRIVATE ${FLAPTRIM_WARNINGS})
+target_compile_definitions(test_outputs PRIVATE FT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(test_outputs PRIVATE flaptrim PkgConfig::CMOCKA PkgConfig::CJSON m)
+add_test(NAME test_outputs COMMAND test_outputs)
 
 # 1 rank against 2 ranks (FFTW-MPI slabs) under mpiexec -n 2; skipped, with the
 # reason, without MPI or mpiexec. The environment lets Open MPI run as root (CI

@@ -8,10 +8,10 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "io/csv.h"
+#include "flaptrim/csv.h"
 #include "io/fsutil.h"
-#include "io/json.h"
-#include "io/plot.h"
+#include "flaptrim/json_file.h"
+#include "flaptrim/plot.h"
 
 #include <dirent.h>
 #include <math.h>

@@ -6,8 +6,8 @@
 #include "capi/capi_private.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/trim.h"
-#include "io/loads_io.h"
-#include "io/results_json.h"
+#include "flaptrim/loads_io.h"
+#include "flaptrim/results_json.h"
 
 ft_status ft_capi_info(const ft_capi_case *h, char **json, ft_error *err)
 {

@@ -10,7 +10,7 @@
 #include "capi/capi_private.h"
 #include "flaptrim/optimize.h"
 #include "flaptrim/qs.h"
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 static double now(void)
 {

@@ -22,8 +22,9 @@ int ft_capi_args_ok(const ft_capi_case *c, char **json, const char *fn, ft_error
  * result in the message. */
 ft_status ft_capi_emit(cJSON *o, const char *what, char **json, ft_error *err);
 
-/* The keys of the qs/trim summary (cli/report.c: summary.json) for one
- * evaluated cycle of case `c`, plus `history_key` with the CSV's columns.
+/* The keys of the qs/trim summary (summary.json, flaptrim/loads_io.h:
+ * ft_write_cycle_outputs) for one evaluated cycle of case `c`, plus
+ * `history_key` with the CSV's columns.
  * NULL on allocation failure. */
 cJSON *ft_capi_cycle_json(const char *command, const ft_case *c, const ft_vehicle *v,
                           const ft_cycle_loads *loads, const char *history_key);

@@ -7,7 +7,7 @@
 #include "flaptrim/qs.h"
 #include "flaptrim/stability.h"
 #include "flaptrim/trim.h"
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 ft_status ft_capi_stability(const ft_capi_case *h, char **json, ft_error *err)
 {

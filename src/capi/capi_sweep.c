@@ -1,12 +1,12 @@
 /* sweep through the C entry layer (flaptrim/capi.h): the keys of sweep.json
- * and the columns of sweep.csv (io/results_json.h; docs/cli.md), built from
+ * and the columns of sweep.csv (flaptrim/results_json.h; docs/cli.md), built from
  * the library's sweep without writing files. */
 #include <stdlib.h>
 
 #include "capi/capi_private.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/sweep.h"
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 ft_status ft_capi_sweep(const ft_capi_case *h, const char *vary, char **json, ft_error *err)
 {

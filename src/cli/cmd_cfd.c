@@ -8,16 +8,16 @@
 
 #include <cJSON.h>
 
-#include "cli/cfd_run.h"
-#include "cli/levels_report.h"
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/report.h"
-#include "cli/trim_input.h"
+#include "cfd_run.h"
+#include "levels_report.h"
+#include "commands.h"
+#include "common.h"
+#include "report.h"
+#include "trim_input.h"
 #include "flaptrim/cfd_model.h"
-#include "io/csv.h"
-#include "io/loads_io.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/loads_io.h"
+#include "flaptrim/plot.h"
 
 /* Every step of the run as loads at phases t f mod 1, for the history CSV
  * (same columns as qs_history.csv). */

@@ -7,11 +7,11 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
+#include "commands.h"
+#include "common.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/sweep.h"
-#include "io/json.h"
+#include "flaptrim/json_file.h"
 
 #define DEG (180.0 / M_PI)
 

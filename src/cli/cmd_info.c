@@ -4,9 +4,9 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "io/results_json.h"
-#include "cli/common.h"
+#include "commands.h"
+#include "flaptrim/results_json.h"
+#include "common.h"
 #include "flaptrim/aero.h"
 
 #define DEG (180.0 / M_PI)
@@ -69,7 +69,7 @@ static void print_text(const ft_case *c, const info *I)
            I->Re_flap, I->mach);
 }
 
-/* The library's info JSON (io/results_json.h), the C entry layer's too. */
+/* The library's info JSON (flaptrim/results_json.h), the C entry layer's too. */
 static int print_json(const ft_case *c, const info *I)
 {
     cJSON *o = ft_info_json(c, &I->v);

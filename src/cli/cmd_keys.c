@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
+#include "commands.h"
+#include "common.h"
 
 /* A Markdown table cell: '|' would end the cell, so escape it. */
 static void cell(const char *text, const char *empty)

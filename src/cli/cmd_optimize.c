@@ -8,18 +8,18 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/couple_input.h"
-#include "cli/report.h"
+#include "commands.h"
+#include "common.h"
+#include "couple_input.h"
+#include "report.h"
 #include "flaptrim/couple.h"
 #include "flaptrim/optimize.h"
 #include "flaptrim/qs.h"
-#include "io/csv.h"
-#include "io/fsutil.h"
-#include "io/json.h"
-#include "io/results_json.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/output.h"
+#include "flaptrim/json_file.h"
+#include "flaptrim/results_json.h"
+#include "flaptrim/plot.h"
 
 #define DEG (180.0 / M_PI)
 enum { MAX_BOUNDS = 32 };
@@ -46,7 +46,7 @@ static void progress(void *ctx, const ft_opt_point *p)
 }
 
 /* optimize_history.csv: one row per evaluation of the objective (the
- * library's columns and rows, io/results_json.h). */
+ * library's columns and rows, flaptrim/results_json.h). */
 static ft_status write_history(const ft_opt_options *o, const ft_opt_result *r, ft_output_set *set,
                                const char *path, ft_error *err)
 {

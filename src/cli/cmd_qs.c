@@ -4,9 +4,9 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/report.h"
+#include "commands.h"
+#include "common.h"
+#include "report.h"
 #include "flaptrim/qs.h"
 
 int cmd_qs(int argc, char **argv)

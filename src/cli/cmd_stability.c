@@ -7,19 +7,19 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/couple_input.h"
-#include "cli/sweep_stability.h"
-#include "cli/trim_input.h"
+#include "commands.h"
+#include "common.h"
+#include "couple_input.h"
+#include "sweep_stability.h"
+#include "trim_input.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/stability.h"
 #include "flaptrim/trim.h"
-#include "io/csv.h"
-#include "io/fsutil.h"
-#include "io/json.h"
-#include "io/results_json.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/output.h"
+#include "flaptrim/json_file.h"
+#include "flaptrim/results_json.h"
+#include "flaptrim/plot.h"
 
 #define DEG (180.0 / M_PI)
 

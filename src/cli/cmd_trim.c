@@ -5,13 +5,13 @@
 
 #include <cJSON.h>
 
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/report.h"
+#include "commands.h"
+#include "common.h"
+#include "report.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/trim.h"
-#include "io/json.h"
-#include "io/results_json.h"
+#include "flaptrim/json_file.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 

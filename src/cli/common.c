@@ -1,14 +1,13 @@
 /* Shared command-line handling (cli/common.h). */
-#include "cli/common.h"
+#include "common.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cfd_run.h"
-#include "io/fsutil.h"
-#include "io/stale_temps.h"
+#include "cfd_run.h"
+#include "flaptrim/output.h"
 
 static void print_usage(const cli_command *cmd, FILE *out)
 {

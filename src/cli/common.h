@@ -53,7 +53,7 @@ int cli_load_case(const cli_args *args, ft_case *c);
 int cli_begin(const cli_command *cmd, int argc, char **argv, cli_args *a, ft_case *c);
 
 /* The output directory to use: create it and lock it for this run
- * (io/fsutil.h, ft_dir_lock); EXIT_* on failure, EXIT_BAD_INPUT with a
+ * (flaptrim/output.h, ft_dir_lock); EXIT_* on failure, EXIT_BAD_INPUT with a
  * message when another run holds it. */
 int cli_output_dir(const cli_args *args, const ft_case *c, const char **dir);
 

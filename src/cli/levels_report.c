@@ -1,6 +1,6 @@
 /* The CFD model of a case and the report of its grid levels
  * (cli/levels_report.h). */
-#include "cli/levels_report.h"
+#include "levels_report.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -3,10 +3,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/commands.h"
-#include "cli/cfd_run.h"
-#include "cli/common.h"
-#include "cli/wait_policy.h"
+#include "commands.h"
+#include "cfd_run.h"
+#include "common.h"
+#include "wait_policy.h"
 
 static const struct {
     const char *name;

@@ -1,14 +1,15 @@
 /* cli/report.h — writing and printing one evaluated cycle (qs, trim, cfd):
- * the history CSV, summary JSON, plot, and the short table on stdout. */
+ * the library writes the history CSV, summary JSON and plot
+ * (flaptrim/loads_io.h); this prints the short table on stdout. */
 #ifndef FT_CLI_REPORT_H
 #define FT_CLI_REPORT_H
 
 #include <cJSON.h>
 
-#include "cli/common.h"
+#include "common.h"
 #include "flaptrim/aero.h"
+#include "flaptrim/output.h"
 #include "flaptrim/trim.h"
-#include "io/fsutil.h"
 
 typedef struct {
     const char *command;       /* "qs", "trim", ... */
@@ -24,21 +25,11 @@ typedef struct {
     void *more_ctx;
 } report_cycle;
 
-/* Normalised trim residual of the mean loads (forces by W, moments by
- * W R): the balance of docs/theory.md §7 for the case's flight condition. */
-void report_residual(const ft_case *c, const ft_vehicle *v, const ft_mean_loads *m,
-                     double residual[6]);
-
-/* Build summary.json for a cycle (caller frees). */
-cJSON *report_summary(const report_cycle *r, const ft_mean_loads *m);
-
-/* Write DIR/<stem>.csv, DIR/<summary> and (if plots) DIR/<stem>.png as one
+/* Write DIR/<stem>.csv, DIR/<summary> and (if plots) DIR/<stem>.png
+ * (ft_write_cycle_outputs, flaptrim/loads_io.h) and the more_outputs as one
  * output set, print the table (or JSON with --json). Returns EXIT_*. */
 int report_write_cycle(const cli_args *a, const report_cycle *r, const char *stem,
                        const char *summary);
-
-/* trim.json's keys and the Jacobian's JSON come from the library
- * (io/results_json.h: ft_trim_result_json, ft_trim_jacobian_json). */
 
 /* Print the short table of mean loads on stdout. */
 void report_print_means(const ft_mean_loads *m, double weight);

@@ -1,8 +1,9 @@
-/* cli/sweep_output.h — sweep tables, JSON and plots (sweep, envelope). */
+/* cli/sweep_output.h — a sweep's files (the library's, flaptrim/sweep_output.h)
+ * and its table on stdout (sweep, envelope). */
 #ifndef FT_CLI_SWEEP_OUTPUT_H
 #define FT_CLI_SWEEP_OUTPUT_H
 
-#include "cli/common.h"
+#include "common.h"
 #include "flaptrim/sweep.h"
 
 /* DIR/<stem>.csv, DIR/<stem>.json and (plots) DIR/<stem>.png, one output

@@ -1,5 +1,5 @@
 /* sweep --stability (cli/sweep_stability.h). */
-#include "cli/sweep_stability.h"
+#include "sweep_stability.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -7,9 +7,9 @@
 #include <string.h>
 
 #include "flaptrim/stability.h"
-#include "io/csv.h"
-#include "io/fsutil.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/output.h"
+#include "flaptrim/plot.h"
 
 enum { NCOL = 11, MAX_ROOTS = 2 * FT_SX_N };
 

@@ -3,7 +3,7 @@
 #ifndef FT_CLI_SWEEP_STABILITY_H
 #define FT_CLI_SWEEP_STABILITY_H
 
-#include "cli/common.h"
+#include "common.h"
 #include "flaptrim/aero.h"
 #include "flaptrim/stability.h"
 #include "flaptrim/sweep.h"

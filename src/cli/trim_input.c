@@ -5,14 +5,14 @@
  * them, every value a finite number, and each goes through the case file's
  * own key (ft_case_set_from), so its range check and unit handling are the
  * case file's. A message names the file and the JSON key. */
-#include "cli/trim_input.h"
+#include "trim_input.h"
 
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/json.h"
+#include "flaptrim/json_file.h"
 
 enum { MAX_APPLIED = 32 };
 

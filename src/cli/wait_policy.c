@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "cli/wait_policy.h"
+#include "wait_policy.h"
 
 void cli_wait_policy(char **argv)
 {

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/csv.h"
+#include "flaptrim/csv.h"
 #include "io/fsutil.h"
 
 static const char *const names[FT_AIRLOADS_NQ] = {

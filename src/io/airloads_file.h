@@ -2,7 +2,7 @@
  * external high-fidelity solver leaves (docs/coupling.md, "The airloads
  * file").
  *
- * A CSV table (io/csv.h) with exactly the columns
+ * A CSV table (flaptrim/csv.h) with exactly the columns
  *   phase,
  *   right_Fx_N, right_Fy_N, right_Fz_N, right_Mx_Nm, right_My_Nm, right_Mz_Nm,
  *   left_Fx_N,  left_Fy_N,  left_Fz_N,  left_Mx_Nm,  left_My_Nm,  left_Mz_Nm,

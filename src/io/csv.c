@@ -1,7 +1,8 @@
-/* Numeric CSV writer and strict reader (io/csv.h). */
+/* Numeric CSV writer and strict reader (flaptrim/csv.h). */
 #define _POSIX_C_SOURCE 200809L
 
-#include "io/csv.h"
+#include "flaptrim/csv.h"
+#include "io/fsutil.h"
 
 #include <limits.h>
 #include <math.h>

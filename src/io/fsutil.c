@@ -1,4 +1,4 @@
-/* Directories, whole-file reads, atomic files and output sets (io/fsutil.h). */
+/* Directories, whole-file reads, atomic files and output sets (io/fsutil.h, flaptrim/output.h). */
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE /* flock(2) */
 
@@ -670,4 +670,13 @@ void ft_output_set_abort(ft_output_set **setp)
     for (size_t i = 0; i < set->n; i++)
         ft_atomic_abort(&set->files[i]);
     set_free(setp);
+}
+
+ft_status ft_path_join(char *buf, size_t size, const char *dir, const char *name,
+                       const char *suffix, ft_error *err)
+{
+    int n = snprintf(buf, size, "%s/%s%s", dir, name, suffix);
+    if (n < 0 || (size_t)n >= size)
+        return ft_error_set(err, FT_EINVAL, "output path too long");
+    return FT_OK;
 }

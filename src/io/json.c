@@ -1,7 +1,8 @@
-/* JSON files and checked getters over cJSON (io/json.h). */
+/* JSON files and checked getters over cJSON (flaptrim/json_file.h). */
 #define _POSIX_C_SOURCE 200809L
 
-#include "io/json.h"
+#include "flaptrim/json_file.h"
+#include "io/fsutil.h"
 
 #include <limits.h>
 #include <math.h>

@@ -1,13 +1,13 @@
-/* Airloads to CSV, JSON and plots (io/loads_io.h). */
-#include "io/loads_io.h"
+/* Airloads to CSV, JSON and plots (flaptrim/loads_io.h). */
+#include "flaptrim/loads_io.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/csv.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/plot.h"
 
 enum { NAME_LEN = 32, MAX_COLS = 96 };
 

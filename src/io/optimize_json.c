@@ -1,10 +1,10 @@
 /* optimize.json, the optimum's trim variables and the history
- * (io/results_json.h). */
+ * (flaptrim/results_json.h). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 

@@ -1,4 +1,4 @@
-/* PNG line plots with PLplot's pngcairo device (io/plot.h).
+/* PNG line plots with PLplot's pngcairo device (flaptrim/plot.h).
  *
  * Thread safety: PLplot keeps process-global state (stream table, current
  * stream, exit handler), so this file is not thread-safe. It also holds the
@@ -13,7 +13,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
-#include "io/plot.h"
+#include "flaptrim/plot.h"
 
 #include <math.h>
 #include <plplot.h>

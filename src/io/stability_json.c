@@ -1,9 +1,9 @@
-/* stability.json (io/results_json.h): derivatives with units, the
+/* stability.json (flaptrim/results_json.h): derivatives with units, the
  * averaged system, eigenvalues, modes and the Floquet comparison. */
 #include <math.h>
 #include <stdio.h>
 
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 

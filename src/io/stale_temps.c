@@ -1,5 +1,5 @@
-/* Temporaries of killed runs (io/stale_temps.h). */
-#include "io/stale_temps.h"
+/* Temporaries of killed runs (flaptrim/output.h). */
+#include "flaptrim/output.h"
 
 #include <dirent.h>
 #include <errno.h>

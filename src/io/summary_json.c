@@ -1,10 +1,10 @@
 /* `flaptrim info --json` and the summary of one evaluated cycle
- * (io/results_json.h; docs/cli.md). */
+ * (flaptrim/results_json.h; docs/cli.md). */
 #include <math.h>
 
 #include "flaptrim/trim.h"
-#include "io/loads_io.h"
-#include "io/results_json.h"
+#include "flaptrim/loads_io.h"
+#include "flaptrim/results_json.h"
 
 /* U_flap = 2 Phi f R, Phi = 2 phi_max (mean wing-tip speed in hover);
  * U_ref = V in forward flight, U_flap in hover; Re = U_ref cbar / nu;

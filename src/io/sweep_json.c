@@ -1,9 +1,9 @@
-/* sweep.csv's columns and sweep.json (io/results_json.h; docs/cli.md). */
+/* sweep.csv's columns and sweep.json (flaptrim/results_json.h; docs/cli.md). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 

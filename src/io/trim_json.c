@@ -1,8 +1,8 @@
-/* trim.json's own keys (io/results_json.h). */
+/* trim.json's own keys (flaptrim/results_json.h). */
 #include <math.h>
 #include <stdio.h>
 
-#include "io/results_json.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 
