@@ -13,7 +13,7 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
   io/h5_plumbing.c io/h5fields_layout.c io/h5fields_writer.c io/h5fields_frame.c io/h5fields_xdmf.c
   io/h5fields_read.c io/checkpoint_hash.c io/checkpoint_item.c io/checkpoint_seal.c
   io/checkpoint_write.c io/checkpoint_read.c
-  io/kinematics_file.c io/airloads_file.c)
+  io/kinematics_file.c io/airloads_file.c io/cycle_output.c io/sweep_output.c)
 set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
@@ -21,10 +21,11 @@ set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/pro
 # study: above one trim: sweeps, the [coupling] model, resumable coupling (flaptrim/study.h)
 set(FT_STUDY study/sweep.c study/hooks.c study/cfd_prepare.c study/hf_model.c study/couple_store.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
-  validate/wing.c validate/flap.c validate/hover.c validate/insect.c)
+  validate/wing.c validate/flap.c validate/hover.c validate/insect.c validate/report.c
+  validate/report_plots.c)
 
 # capi: the flat JSON entry layer (flaptrim/capi.h) that python/flaptrim calls,
-# and the builders of the commands' JSON and tables it uses (io/results_json.h)
+# and the builders of the commands' JSON and tables it uses (flaptrim/results_json.h)
 set(FT_CAPI capi/capi_case.c capi/capi_cycle.c capi/capi_sweep.c capi/capi_stability.c
   capi/capi_optimize.c io/summary_json.c io/trim_json.c io/sweep_json.c io/stability_json.c
   io/optimize_json.c)
@@ -161,7 +162,9 @@ if(OpenMP_C_FOUND)
   target_compile_definitions(flaptrim_cli PRIVATE FT_CLI_OPENMP)
 endif()
 set_target_properties(flaptrim_cli PROPERTIES OUTPUT_NAME flaptrim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# src/cli: the program's own headers ("common.h"); src/ goes once no CLI file
+# includes a private library header
+target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(flaptrim_cli PRIVATE ${FLAPTRIM_WARNINGS})
 target_link_libraries(flaptrim_cli PRIVATE flaptrim PkgConfig::CJSON)
 if(FLAPTRIM_MPI)

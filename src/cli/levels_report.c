@@ -1,6 +1,6 @@
 /* The report of the grid levels of a CFD levels model
  * (cli/levels_report.h). */
-#include "cli/levels_report.h"
+#include "levels_report.h"
 
 #include <math.h>
 #include <stdio.h>
