@@ -162,9 +162,10 @@ if(OpenMP_C_FOUND)
   target_compile_definitions(flaptrim_cli PRIVATE FT_CLI_OPENMP)
 endif()
 set_target_properties(flaptrim_cli PROPERTIES OUTPUT_NAME flaptrim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# src/cli: the program's own headers ("common.h"); src/ goes once no CLI file
-# includes a private library header
-target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli ${PROJECT_SOURCE_DIR}/src)
+# The CLI is a client of the public headers only (include/, from the library
+# target) and of its own (src/cli: "common.h"); src/ is not on its path, so the
+# build refuses a private library header in the program.
+target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_compile_options(flaptrim_cli PRIVATE ${FLAPTRIM_WARNINGS})
 target_link_libraries(flaptrim_cli PRIVATE flaptrim PkgConfig::CJSON)
 if(FLAPTRIM_MPI)

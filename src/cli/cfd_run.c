@@ -1,5 +1,5 @@
 /* Shared set-up of Navier–Stokes runs for the CLI (cli/cfd_run.h). */
-#include "cli/cfd_run.h"
+#include "cfd_run.h"
 
 #include <signal.h>
 #include <stdio.h>

@@ -5,7 +5,7 @@
 #ifndef FT_CLI_CFD_RUN_H
 #define FT_CLI_CFD_RUN_H
 
-#include "cli/common.h"
+#include "common.h"
 #include "flaptrim/cfd_model.h"
 #include "flaptrim/study.h"
 #include "flaptrim/vehicle.h"

@@ -3,9 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "cli/commands.h"
-#include "cli/cfd_run.h"
-#include "cli/couple_run.h"
+#include "commands.h"
+#include "cfd_run.h"
+#include "couple_run.h"
 #include "flaptrim/qs.h"
 
 #define DEG (180.0 / M_PI)

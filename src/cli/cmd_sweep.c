@@ -7,13 +7,13 @@
 
 #include <cJSON.h>
 
-#include "cli/cfd_run.h"
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/couple_run.h"
-#include "cli/sweep_output.h"
-#include "cli/sweep_stability.h"
-#include "io/fsutil.h"
+#include "cfd_run.h"
+#include "commands.h"
+#include "common.h"
+#include "couple_run.h"
+#include "sweep_output.h"
+#include "sweep_stability.h"
+#include "flaptrim/output.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/sweep.h"
 

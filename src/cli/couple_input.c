@@ -1,15 +1,15 @@
 /* The delta of a finished coupled trim, read back from its directory
  * (cli/couple_input.h). */
-#include "cli/couple_input.h"
+#include "couple_input.h"
 
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/common.h"
-#include "io/csv.h"
-#include "io/json.h"
+#include "common.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/json_file.h"
 
 static const char *const comp[6] = {"dCx", "dCy", "dCz", "dCmx", "dCmy", "dCmz"};
 static const char *const part[3] = {"right", "left", "body"};

@@ -1,7 +1,7 @@
 /* One coupled trim written to a directory (cli/couple_run.h). */
-#include "cli/couple_run.h"
-#include "cli/cfd_run.h"
-#include "cli/couple_uncertainty.h"
+#include "couple_run.h"
+#include "cfd_run.h"
+#include "couple_uncertainty.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,12 +12,12 @@
 
 #include "flaptrim/couple.h"
 #include "flaptrim/trim.h"
-#include "io/csv.h"
-#include "io/fsutil.h"
-#include "io/json.h"
-#include "io/loads_io.h"
-#include "io/plot.h"
-#include "io/results_json.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/output.h"
+#include "flaptrim/json_file.h"
+#include "flaptrim/loads_io.h"
+#include "flaptrim/plot.h"
+#include "flaptrim/results_json.h"
 
 #define DEG (180.0 / M_PI)
 enum { MAX_IT = FT_STUDY_MAX_ITERATIONS };

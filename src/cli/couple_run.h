@@ -3,7 +3,7 @@
 #ifndef FT_CLI_COUPLE_RUN_H
 #define FT_CLI_COUPLE_RUN_H
 
-#include "cli/common.h"
+#include "common.h"
 #include "flaptrim/couple.h"
 
 typedef struct {

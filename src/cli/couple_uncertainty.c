@@ -1,5 +1,5 @@
 /* Error bars of a coupled trim (cli/couple_uncertainty.h). */
-#include "cli/couple_uncertainty.h"
+#include "couple_uncertainty.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -12,11 +12,11 @@
 
 #include "flaptrim/external.h"
 #include "io/checkpoint.h"
-#include "io/csv.h"
+#include "flaptrim/csv.h"
 #include "io/fsutil.h"
-#include "io/json.h"
+#include "flaptrim/json_file.h"
 #include "io/json_exact.h"
-#include "io/loads_io.h"
+#include "flaptrim/loads_io.h"
 
 #define DEG (180.0 / M_PI)
 enum { MAX_IT = FT_STUDY_MAX_ITERATIONS };
