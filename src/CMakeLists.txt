@@ -9,15 +9,20 @@ set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c)
 set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize/nested.c
   optimize/simultaneous.c)
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
-set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c io/loads_io.c
+set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c
   io/h5_plumbing.c io/h5fields_layout.c io/h5fields_writer.c io/h5fields_frame.c io/h5fields_xdmf.c
   io/h5fields_read.c io/checkpoint_hash.c io/checkpoint_item.c io/checkpoint_seal.c
   io/checkpoint_write.c io/checkpoint_read.c
-  io/kinematics_file.c io/airloads_file.c io/cycle_output.c io/sweep_output.c)
+  io/kinematics_file.c io/airloads_file.c)
 set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+# results: the files and JSON documents of the commands (loads histories,
+# summaries, trim/sweep/stability/optimize JSON, sweep tables and plots), above
+# case/ and the studies whose results they write; io/ below knows none of them
+set(FT_RESULTS results/loads_io.c results/cycle_output.c results/summary_json.c results/trim_json.c
+  results/sweep_json.c results/stability_json.c results/optimize_json.c results/sweep_output.c)
 # study: above one trim: sweeps, the [coupling] model, resumable coupling (flaptrim/study.h)
 set(FT_STUDY study/sweep.c study/hooks.c study/cfd_prepare.c study/hf_model.c study/couple_store.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
@@ -27,11 +32,10 @@ set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c valida
 # capi: the flat JSON entry layer (flaptrim/capi.h) that python/flaptrim calls,
 # and the builders of the commands' JSON and tables it uses (flaptrim/results_json.h)
 set(FT_CAPI capi/capi_case.c capi/capi_cycle.c capi/capi_sweep.c capi/capi_stability.c
-  capi/capi_optimize.c io/summary_json.c io/trim_json.c io/sweep_json.c io/stability_json.c
-  io/optimize_json.c)
+  capi/capi_optimize.c)
 
 add_library(flaptrim ${FT_CORE} ${FT_CASE} ${FT_MODEL} ${FT_AERO} ${FT_TRIM} ${FT_COUPLE} ${FT_OPTIMIZE} ${FT_STABILITY} ${FT_IO} ${FT_CFD} ${FT_VALIDATE}
-  ${FT_STUDY} ${FT_CAPI})
+  ${FT_STUDY} ${FT_RESULTS} ${FT_CAPI})
 target_include_directories(flaptrim
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -18,6 +18,7 @@
 #include "flaptrim/couple.h"
 #include "flaptrim/flight.h"
 #include "flaptrim/kinematics.h"
+#include "flaptrim/output.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/status.h"
 #include "flaptrim/trim_options.h"
@@ -27,7 +28,6 @@
 extern "C" {
 #endif
 
-enum { FT_PATH_MAX = 1024 };
 
 typedef struct {
     char directory[FT_PATH_MAX]; /* default output directory ("out") */

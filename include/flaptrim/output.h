@@ -23,6 +23,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* Longest path flaptrim stores in a fixed buffer (case files, output
+ * directories, checkpoint and field paths), terminator included. */
+enum { FT_PATH_MAX = 1024 };
+
 /* Create directory `path` and any missing parents (like `mkdir -p`), mode
  * 0777 before umask. An existing directory is success; an existing
  * non-directory anywhere on the path is FT_EIO naming that component. */

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "flaptrim/case.h" /* FT_PATH_MAX */
+#include "flaptrim/output.h" /* FT_PATH_MAX */
 
 /* The PID of a name ending in `tag` + digits ("x.tmp.123" with ".tmp."),
  * or 0. */
