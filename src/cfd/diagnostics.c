@@ -14,23 +14,19 @@ static double spectral_sum(const ft_ns_solver *s, int power)
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     double sum = 0.0;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads) reduction(+: sum))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            double kyz2 = g->k[1][jy] * g->k[1][jy] + g->k[2][kz] * g->k[2][kz];
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                double a2 = 0.0;
-                for (int c = 0; c < 3; c++)
-                    a2 += s->uhat[c][m] * s->uhat[c][m] + s->uhat[c][m + 1] * s->uhat[c][m + 1];
-                double w = ft_ns_hermitian_weight(i, L->n[0]);
-                if (power == 1)
-                    w *= kyz2 + g->k[0][i] * g->k[0][i];
-                sum += w * a2;
-            }
+    FT_NS_FOREACH_ROW_WITH(L, s->opt.threads, reduction(+: sum), row, jy, kz) {
+        double kyz2 = g->k[1][jy] * g->k[1][jy] + g->k[2][kz] * g->k[2][kz];
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            double a2 = 0.0;
+            for (int c = 0; c < 3; c++)
+                a2 += s->uhat[c][m] * s->uhat[c][m] + s->uhat[c][m + 1] * s->uhat[c][m + 1];
+            double w = ft_ns_hermitian_weight(i, L->n[0]);
+            if (power == 1)
+                w *= kyz2 + g->k[0][i] * g->k[0][i];
+            sum += w * a2;
         }
+    }
     ft_fft_sum(s->fft, &sum, 1);
     return sum;
 }

@@ -42,27 +42,23 @@ void ft_ns_pressure_hat(const ft_ns_solver *s, double *out)
     const ft_ns_grid *g = &s->grid;
     double *const *nl = s->work2;
     const double norm = s->inv_points;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                const double k[3] = {g->kd[0][i], g->kd[1][jy], g->kd[2][kz]};
-                const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
-                const double keep = g->keep[0][i] * g->keep[1][jy] * g->keep[2][kz];
-                double a = 0.0, b = 0.0; /* k·N̂ = a + i b */
-                for (int c = 0; c < 3; c++) {
-                    a += k[c] * nl[c][m];
-                    b += k[c] * nl[c][m + 1];
-                }
-                /* −i (a + i b) / k2 = (b − i a) / k2 */
-                const double scale = (keep != 0.0 && k2 > 0.0) ? norm / k2 : 0.0;
-                out[m] = scale * b;
-                out[m + 1] = -scale * a;
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            const double k[3] = {g->kd[0][i], g->kd[1][jy], g->kd[2][kz]};
+            const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
+            const double keep = g->keep[0][i] * g->keep[1][jy] * g->keep[2][kz];
+            double a = 0.0, b = 0.0; /* k·N̂ = a + i b */
+            for (int c = 0; c < 3; c++) {
+                a += k[c] * nl[c][m];
+                b += k[c] * nl[c][m + 1];
             }
+            /* −i (a + i b) / k2 = (b − i a) / k2 */
+            const double scale = (keep != 0.0 && k2 > 0.0) ? norm / k2 : 0.0;
+            out[m] = scale * b;
+            out[m + 1] = -scale * a;
         }
+    }
 }
 
 /* out ← i kd_axis û_comp: the Fourier coefficients of ∂u_comp/∂x_axis. */

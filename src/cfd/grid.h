@@ -18,6 +18,7 @@
 #define FT_CFD_GRID_H
 
 #include "cfd/fft.h"
+#include "cfd/omp.h"
 #include "flaptrim/status.h"
 
 typedef struct {
@@ -58,6 +59,42 @@ static inline size_t ft_ns_fourier_row(const ft_fft_layout *L, int p, int q, int
     }
     return ((size_t)p * L->n_mid + q) * L->nkx;
 }
+
+/* Every Fourier row of this rank, in parallel: the one walk of the half
+ * spectrum (as Basilisk's foreach() is the one walk of its grid), so that a
+ * loop body shows only its mode arithmetic:
+ *
+ *   FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+ *       for (int i = 0; i < L->nkx; i++) {
+ *           size_t m = 2 * (row + i);   // Re of mode (i, jy, kz); Im at m + 1
+ *           ... g->kd[0][i], g->kd[1][jy], g->kd[2][kz] ...
+ *       }
+ *   }
+ *
+ * It declares, for the body, which runs once per row:
+ *   row     (size_t) the row's first complex index in this rank's arrays
+ *           (ft_ns_fourier_row above), its real part at 2 row;
+ *   jy, kz  (int) the row's global y and z Fourier indices, which index
+ *           the per-axis tables k, kd, keep, decay of ft_ns_grid.
+ * The kx loop stays in the body (all nkx modes, the kept ones only, or
+ * 2 nkx doubles at once), so the compiler sees the same inner loop as
+ * when it was written out. The names are the caller's (no hidden ones
+ * leak into the body but ft_p_, ft_q_, ft_once_).
+ * Parallel: OpenMP `parallel for collapse(2) schedule(static)` over the
+ * (outer, middle) index pairs with `threads` threads; FT_NS_FOREACH_ROW_WITH
+ * appends more clauses (a reduction). Static: a reduction's order is fixed
+ * for a given thread count (omp.h). Rows are disjoint, so a body that
+ * writes only its own row needs no synchronisation. The two inner `for`s
+ * run once: they only scope jy, kz and row to the body, so `continue` and
+ * `break` in the body both go on to the next row. Serial without OpenMP. */
+#define FT_NS_FOREACH_ROW(L, threads, row, jy, kz) FT_NS_FOREACH_ROW_WITH(L, threads, , row, jy, kz)
+#define FT_NS_FOREACH_ROW_WITH(L, threads, clauses, row, jy, kz)                                  \
+    FT_OMP(parallel for collapse(2) schedule(static) num_threads(threads) clauses)               \
+    for (int ft_p_ = 0; ft_p_ < (L)->n_slow_local; ft_p_++)                                      \
+        for (int ft_q_ = 0; ft_q_ < (L)->n_mid; ft_q_++)                                         \
+            for (int jy = 0, kz = 0, ft_once_ = 1; ft_once_; ft_once_ = 0)                       \
+                for (size_t row = ft_ns_fourier_row(L, ft_p_, ft_q_, &jy, &kz); ft_once_;        \
+                     ft_once_ = 0)
 
 /* Weight of kx index i in sums over the half spectrum: modes 0 < i < nx/2
  * stand for themselves and their conjugates (−kx). */

@@ -46,20 +46,16 @@ static inline void ft_ns_derivative_hat(const ft_ns_solver *s, const double *f, 
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            const int idx[3] = {0, jy, kz};
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                double k = scale * (axis == 0 ? g->kd[0][i] : g->kd[axis][idx[axis]]);
-                double re = f[m], im = f[m + 1];
-                out[m] = -k * im; /* i k (re + i im) */
-                out[m + 1] = k * re;
-            }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        const int idx[3] = {0, jy, kz};
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            double k = scale * (axis == 0 ? g->kd[0][i] : g->kd[axis][idx[axis]]);
+            double re = f[m], im = f[m + 1];
+            out[m] = -k * im; /* i k (re + i im) */
+            out[m + 1] = k * re;
         }
+    }
 }
 
 /* f ← P D [f / N] for a freshly forward-transformed vector field: D the

@@ -155,21 +155,17 @@ void ft_ns_rhs_finish(ft_ns_solver *s)
     const ft_fft_layout *L = s->layout;
     const ft_ns_rhs_view v = ft_ns_rhs_view_of(s);
     double *const out[3] = {s->work2[0], s->work2[1], s->work2[2]};
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                double re[3], im[3];
-                ft_ns_rhs_mode(&v, i, jy, kz, m, re, im);
-                for (int c = 0; c < 3; c++) {
-                    out[c][m] = re[c];
-                    out[c][m + 1] = im[c];
-                }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            double re[3], im[3];
+            ft_ns_rhs_mode(&v, i, jy, kz, m, re, im);
+            for (int c = 0; c < 3; c++) {
+                out[c][m] = re[c];
+                out[c][m + 1] = im[c];
             }
         }
+    }
 }
 
 ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_error *err)

@@ -130,21 +130,17 @@ static inline void penalty_mode(const ft_ns_solver *s, int i, int jy, int kz, si
 static void add_penalty(ft_ns_solver *s)
 {
     const ft_fft_layout *L = s->layout;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                double re[3], im[3];
-                penalty_mode(s, i, jy, kz, m, re, im);
-                for (int c = 0; c < 3; c++) {
-                    s->uhat[c][m] += re[c];
-                    s->uhat[c][m + 1] += im[c];
-                }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            double re[3], im[3];
+            penalty_mode(s, i, jy, kz, m, re, im);
+            for (int c = 0; c < 3; c++) {
+                s->uhat[c][m] += re[c];
+                s->uhat[c][m + 1] += im[c];
             }
         }
+    }
 }
 
 /* The AB2 update in one pass over the modes, straight from the
@@ -165,46 +161,42 @@ static void adams_bashforth_update(ft_ns_solver *s, double b10, double b11, int 
     double *const w2[3] = {s->work2[0], s->work2[1], s->work2[2]};
     const double *const ex = g->decay[0], *const ey = g->decay[1], *const ez = g->decay[2];
     const double *const kx = g->kd[0], *const ky = g->kd[1], *const kz_ = g->kd[2];
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            const double eyz = ey[jy] * ez[kz];
-            const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
-            for (int c = 0; c < 3; c++) {
-                memset(w1[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
-                memset(w2[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        const double eyz = ey[jy] * ez[kz];
+        const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
+        for (int c = 0; c < 3; c++) {
+            memset(w1[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
+            memset(w2[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
+        }
+        for (int i = 0; i < kept; i++) {
+            size_t m = 2 * (row + i);
+            double nre[3], nim[3], ure[3], uim[3], ore[3], oim[3];
+            ft_ns_rhs_mode(&v, i, jy, kz, m, nre, nim);
+            const double e = ex[i] * eyz;
+            if (split) { /* û^p = û^n + P D δ̂: the penalization step */
+                double pre[3], pim[3];
+                penalty_mode(s, i, jy, kz, m, pre, pim);
+                for (int c = 0; c < 3; c++) {
+                    uh[c][m] += pre[c];
+                    uh[c][m + 1] += pim[c];
+                }
             }
-            for (int i = 0; i < kept; i++) {
-                size_t m = 2 * (row + i);
-                double nre[3], nim[3], ure[3], uim[3], ore[3], oim[3];
-                ft_ns_rhs_mode(&v, i, jy, kz, m, nre, nim);
-                const double e = ex[i] * eyz;
-                if (split) { /* û^p = û^n + P D δ̂: the penalization step */
-                    double pre[3], pim[3];
-                    penalty_mode(s, i, jy, kz, m, pre, pim);
-                    for (int c = 0; c < 3; c++) {
-                        uh[c][m] += pre[c];
-                        uh[c][m + 1] += pim[c];
-                    }
-                }
-                for (int c = 0; c < 3; c++) {
-                    ure[c] = e * (uh[c][m] + b10 * nre[c] + b11 * np[c][m]);
-                    uim[c] = e * (uh[c][m + 1] + b10 * nim[c] + b11 * np[c][m + 1]);
-                    np[c][m] = e * nre[c];
-                    np[c][m + 1] = e * nim[c];
-                    uh[c][m] = w1[c][m] = ure[c];
-                    uh[c][m + 1] = w1[c][m + 1] = uim[c];
-                }
-                const double k[3] = {kx[i], ky[jy], kz_[kz]};
-                ft_ns_curl_mode(k, ure, uim, ore, oim);
-                for (int c = 0; c < 3; c++) {
-                    w2[c][m] = ore[c];
-                    w2[c][m + 1] = oim[c];
-                }
+            for (int c = 0; c < 3; c++) {
+                ure[c] = e * (uh[c][m] + b10 * nre[c] + b11 * np[c][m]);
+                uim[c] = e * (uh[c][m + 1] + b10 * nim[c] + b11 * np[c][m + 1]);
+                np[c][m] = e * nre[c];
+                np[c][m + 1] = e * nim[c];
+                uh[c][m] = w1[c][m] = ure[c];
+                uh[c][m + 1] = w1[c][m + 1] = uim[c];
+            }
+            const double k[3] = {kx[i], ky[jy], kz_[kz]};
+            ft_ns_curl_mode(k, ure, uim, ore, oim);
+            for (int c = 0; c < 3; c++) {
+                w2[c][m] = ore[c];
+                w2[c][m + 1] = oim[c];
             }
         }
+    }
     s->work_ready = 1;
 }
 
@@ -213,21 +205,17 @@ static void heun_predict(ft_ns_solver *s, double dt)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = 2 * ft_ns_fourier_row(L, p, q, &jy, &kz);
-            for (int c = 0; c < 3; c++) {
-                const double *u = s->uhat[c] + row, *nn = s->work2[c] + row;
-                double *star = s->work1[c] + row, *np = s->nprev[c] + row;
-                for (int i = 0; i < 2 * L->nkx; i++) {
-                    double e = decay(g, i / 2, jy, kz);
-                    star[i] = e * (u[i] + dt * nn[i]);
-                    np[i] = e * nn[i];
-                }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        for (int c = 0; c < 3; c++) {
+            const double *u = s->uhat[c] + 2 * row, *nn = s->work2[c] + 2 * row;
+            double *star = s->work1[c] + 2 * row, *np = s->nprev[c] + 2 * row;
+            for (int i = 0; i < 2 * L->nkx; i++) {
+                double e = decay(g, i / 2, jy, kz);
+                star[i] = e * (u[i] + dt * nn[i]);
+                np[i] = e * nn[i];
             }
         }
+    }
 }
 
 /* Heun stage 2: û ← E û + Δt/2 (nprev + N̂*)  (N̂* in work2). */
@@ -235,18 +223,14 @@ static void heun_correct(ft_ns_solver *s, double dt)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = 2 * ft_ns_fourier_row(L, p, q, &jy, &kz);
-            for (int c = 0; c < 3; c++) {
-                double *u = s->uhat[c] + row;
-                const double *ns = s->work2[c] + row, *np = s->nprev[c] + row;
-                for (int i = 0; i < 2 * L->nkx; i++)
-                    u[i] = decay(g, i / 2, jy, kz) * u[i] + 0.5 * dt * (np[i] + ns[i]);
-            }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        for (int c = 0; c < 3; c++) {
+            double *u = s->uhat[c] + 2 * row;
+            const double *ns = s->work2[c] + 2 * row, *np = s->nprev[c] + 2 * row;
+            for (int i = 0; i < 2 * L->nkx; i++)
+                u[i] = decay(g, i / 2, jy, kz) * u[i] + 0.5 * dt * (np[i] + ns[i]);
         }
+    }
 }
 
 /* The start step, N̂(û^n, t_n) already in work2. û stays intact until the

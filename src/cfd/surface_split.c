@@ -76,20 +76,16 @@ static void laplacian_hat(const ft_ns_solver *s, int c, double *out)
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const double nu = s->opt.nu, *u = s->uhat[c];
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                const double kx = g->kd[0][i];
-                const double a = -nu * (kx * kx + ky * ky + kzv * kzv);
-                out[m] = a * u[m];
-                out[m + 1] = a * u[m + 1];
-            }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            const double kx = g->kd[0][i];
+            const double a = -nu * (kx * kx + ky * ky + kzv * kzv);
+            out[m] = a * u[m];
+            out[m + 1] = a * u[m + 1];
         }
+    }
 }
 
 /* out (unpadded local layout) ← sign · f (physical, padded) [+ out when add]. */
