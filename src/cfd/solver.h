@@ -1,7 +1,7 @@
 /* Private state of the Navier–Stokes solver (flaptrim/cfd.h), shared by
  * the files of src/cfd/. One idea per file:
- *   solver.c      options, create/destroy, initial velocity, getters
- *   memory.c      memory estimate
+ *   solver.c      options, memory estimate, create/destroy, initial
+ *                 velocity, getters
  *   rhs.c         right-hand side: nonlinear term, penalization, sponge
  *   projection.c  curl, projection and divergence in Fourier space
  *   sponge.c      sponge mask profiles
@@ -91,8 +91,5 @@ static inline double ft_ns_split_removed(double x) { return -expm1(-x); }
 
 /* Impose û(k = 0) = u_∞(t) on field f when the options ask for it. */
 void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3]);
-
-/* Bytes held by the fields of a solver with these (checked) options. */
-size_t ft_ns_field_bytes(const ft_ns_options *opt);
 
 #endif
