@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "core/linalg.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 
 struct ft_aero_model {
     const ft_aero_model_type *type;

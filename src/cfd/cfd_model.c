@@ -14,7 +14,7 @@
 #include "flaptrim/cfd_insect.h"
 #include "flaptrim/cfd.h"
 #include "flaptrim/cfd_io.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 #include "cfd/cfd_options.h"
 #include "cfd/fields_output.h"
 #include "cfd/model_checkpoint.h"

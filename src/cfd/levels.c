@@ -11,7 +11,7 @@
 #include "cfd/levels_impl.h"
 #include "core/option_check.h"
 #include "flaptrim/cfd_domain.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 
 typedef struct {
     ft_cfd_options cfd; /* the coarsest level's */

@@ -6,7 +6,7 @@
 
 #include "core/linalg.h"
 #include "flaptrim/couple.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 
 static const char *const qref_names[FT_QREF_COUNT] = {"cycle", "instantaneous"};
 

@@ -19,7 +19,7 @@
 #include "io/airloads_file.h"
 #include "io/fsutil.h"
 #include "io/kinematics_file.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 
 extern char **environ;
 

@@ -15,7 +15,7 @@
 #include "core/linalg.h"
 #include "core/option_check.h"
 #include "flaptrim/qs.h"
-#include "model/aero_private.h"
+#include "aero/aero_private.h"
 #include "qs/body_aero.h"
 #include "qs/coefficients.h"
 #include "qs/simd_math.h"

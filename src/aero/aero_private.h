@@ -1,6 +1,6 @@
 /* Private accessors for model modules that must recognise their own type. */
-#ifndef FT_MODEL_AERO_PRIVATE_H
-#define FT_MODEL_AERO_PRIVATE_H
+#ifndef FT_AERO_AERO_PRIVATE_H
+#define FT_AERO_AERO_PRIVATE_H
 
 #include "flaptrim/aero.h"
 
