@@ -26,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #ifdef FT_BENCH_MPI
 #include "flaptrim/cfd_mpi.h"
 #endif

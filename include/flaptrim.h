@@ -20,10 +20,10 @@
 #include "flaptrim/aero.h"
 #include "flaptrim/qs.h"
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "flaptrim/cfd_domain.h"
-#include "flaptrim/cfd_insect.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/cfd_masks.h"
+#include "flaptrim/ns_io.h"
 #include "flaptrim/cfd_levels.h"
 #include "flaptrim/cfd_model.h"
 #include "flaptrim/external.h"

@@ -4,7 +4,7 @@ set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c ca
     case/case_hash.c)
 set(FT_MODEL model/planform.c model/vehicle.c model/kinematics.c model/flight.c)
 set(FT_AERO aero/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
-set(FT_TRIM trim/trim_options.c trim/equations.c trim/newton.c trim/uncertainty.c)
+set(FT_TRIM trim/trim_options.c trim/equations.c trim/trim.c trim/uncertainty.c)
 set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c)
 set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize/nested.c
   optimize/simultaneous.c)

@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "fixtures.h"
-#include "flaptrim/cfd.h"
-#include "flaptrim/cfd_insect.h"
+#include "flaptrim/ns.h"
+#include "flaptrim/cfd_masks.h"
 #include "flaptrim/cfd_model.h"
 
 /* ---- the solver ----------------------------------------------------------- */

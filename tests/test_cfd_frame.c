@@ -10,7 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 static void uniform_x(void *ctx, const double x[3], double u[3])
 {

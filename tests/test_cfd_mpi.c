@@ -53,7 +53,7 @@
 #include <mpi.h>
 
 #include "cfd/fft.h"
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "flaptrim/cfd_mpi.h"
 
 static const double TOL = 1e-12;

@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 static ft_ns_solver *make_solver(const ft_ns_options *o)
 {

@@ -1,5 +1,5 @@
 /* Checkpoints and flow fields of the Navier–Stokes solver and the CFD
- * model (flaptrim/cfd_io.h, flaptrim/cfd_model.h):
+ * model (flaptrim/ns_io.h, flaptrim/cfd_model.h):
  *  - a run restored from a checkpoint and continued gives the
  *    uninterrupted run's loads and velocity bit for bit, and computing the
  *    fields in the middle of a run does not change it either;
@@ -35,7 +35,7 @@
 #include <unistd.h>
 
 #include "cfd_fixtures.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns_io.h"
 #include "io/fsutil.h"
 #include "io/h5fields.h"
 

@@ -25,7 +25,7 @@
 #include <string.h>
 
 #include "cfd_fixtures.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns_io.h"
 #include "io/fsutil.h"
 
 #ifndef FT_BINARY_DIR

@@ -1,4 +1,4 @@
-/* Pressure/viscous split of the loads (flaptrim/cfd_io.h, src/cfd/surface_split.c,
+/* Pressure/viscous split of the loads (flaptrim/ns_io.h, src/cfd/surface_split.c,
  * docs/theory.md §9 "Pressure and viscous loads") on a fixed sphere in a
  * uniform stream, the set-up of tests/test_cfd_sphere.c (D = U = 1, box
  * 4 D, sponge 0.5 D, mask edge h = Δx, C_η = (K Δx)²/ν), 1 thread:
@@ -36,7 +36,7 @@
 #include <string.h>
 
 #include "cfd_fixtures.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns_io.h"
 
 /* Tolerances from the runs below (measured, 1 thread, this build):
  *  - F_p + F_v against the penalization drag: Re = 40 −12.0 % at 32³,

@@ -8,7 +8,7 @@
  * measured from the kinematics; the box then leaves `clearance` between
  * that volume and the inner edge of each sponge layer, and the grid holds
  * c̄/Δx points per mean chord. Lengths in wing lengths R, box coordinates
- * as flaptrim/cfd_insect.h (CG at `origin`).
+ * as flaptrim/cfd_masks.h (CG at `origin`).
  */
 #ifndef FLAPTRIM_CFD_DOMAIN_H
 #define FLAPTRIM_CFD_DOMAIN_H

@@ -16,7 +16,7 @@
 #include <stdint.h>
 
 #include "flaptrim/aero.h"
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 #ifdef __cplusplus
 extern "C" {

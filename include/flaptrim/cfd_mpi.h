@@ -1,8 +1,8 @@
-/* flaptrim/cfd_mpi.h — the MPI side of flaptrim/cfd.h, for programs
+/* flaptrim/cfd_mpi.h — the MPI side of flaptrim/ns.h, for programs
  * compiled with MPI against a library built with it (CMake FLAPTRIM_MPI;
  * ft_ns_mpi_available() says so at run time). It completes ft_ns_comm, the
  * typed handle through which ft_ns_options takes a communicator, so that
- * cfd.h itself never needs <mpi.h>.
+ * ns.h itself never needs <mpi.h>.
  *
  *   int provided;
  *   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
@@ -23,7 +23,7 @@
 
 #include <mpi.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 #ifdef __cplusplus
 extern "C" {

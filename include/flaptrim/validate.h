@@ -15,7 +15,7 @@
  *      CFD mean loads and their distance from trim.
  *
  * Each case builds its solver directly through the public solver API
- * (flaptrim/cfd.h, flaptrim/cfd_insect.h, flaptrim/cfd_model.h), runs it
+ * (flaptrim/ns.h, flaptrim/cfd_masks.h, flaptrim/cfd_model.h), runs it
  * with a progress callback and returns numbers: a result struct with the
  * data behind the plots and a list of checks (reference, computed value,
  * tolerance, pass). Nothing is printed or written; a case that cannot run

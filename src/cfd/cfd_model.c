@@ -11,9 +11,9 @@
 
 #include "core/linalg.h"
 #include "flaptrim/cfd_domain.h"
-#include "flaptrim/cfd_insect.h"
-#include "flaptrim/cfd.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/cfd_masks.h"
+#include "flaptrim/ns.h"
+#include "flaptrim/ns_io.h"
 #include "aero/aero_private.h"
 #include "cfd/cfd_options.h"
 #include "cfd/fields_output.h"

@@ -3,7 +3,7 @@
 #ifndef FT_CFD_CFD_OPTIONS_H
 #define FT_CFD_CFD_OPTIONS_H
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "flaptrim/cfd_model.h"
 #include "flaptrim/aero.h"
 

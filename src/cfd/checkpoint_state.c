@@ -1,4 +1,4 @@
-/* Solver state save/restore (cfd/checkpoint_state.h, flaptrim/cfd_io.h). */
+/* Solver state save/restore (cfd/checkpoint_state.h, flaptrim/ns_io.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,7 +8,7 @@
 #include "cfd/fft.h"
 #include "cfd/grid.h"
 #include "cfd/solver.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns_io.h"
 
 enum {
     STATE_VERSION = 1,
@@ -456,7 +456,7 @@ ft_status ft_ns_state_read_velocity(ft_ns_solver *s, const ft_ckpt_reader *r, in
     return FT_OK;
 }
 
-/* ---- public wrappers (flaptrim/cfd_io.h) -------------------------------- */
+/* ---- public wrappers (flaptrim/ns_io.h) -------------------------------- */
 
 ft_status ft_ns_save_state(ft_ns_solver *s, const char *path, uint64_t case_hash, ft_error *err)
 {

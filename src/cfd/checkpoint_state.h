@@ -1,5 +1,5 @@
 /* The Navier–Stokes solver's state as checkpoint items (private; the
- * public wrappers are in flaptrim/cfd_io.h).
+ * public wrappers are in flaptrim/ns_io.h).
  *
  * The state is everything the next step reads that the caller's set-up
  * (options, parts, moment points) does not rebuild:
@@ -35,7 +35,7 @@
 #ifndef FT_CFD_CHECKPOINT_STATE_H
 #define FT_CFD_CHECKPOINT_STATE_H
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "io/checkpoint.h"
 
 /* Put the state into w (rank 0; NULL elsewhere). Collective. Errors: those

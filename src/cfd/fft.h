@@ -31,7 +31,7 @@
 
 #include <stddef.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "flaptrim/status.h"
 
 typedef struct ft_fft ft_fft;

@@ -1,4 +1,4 @@
-/* Flow fields: the derived quantities of flaptrim/cfd_io.h on the solver's
+/* Flow fields: the derived quantities of flaptrim/ns_io.h on the solver's
  * grid, and their output as HDF5 + XDMF frames by the CFD model
  * (cfd/fields_output.h). */
 #define _POSIX_C_SOURCE 200809L
@@ -19,7 +19,7 @@
 #include "cfd/projection.h"
 #include "cfd/rhs.h"
 #include "cfd/solver.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns_io.h"
 #include "io/h5fields.h"
 
 /* ---- derived fields in solver units ------------------------------------- */

@@ -1,5 +1,5 @@
 /* Flow-field output of the CFD model (private): the fields of
- * flaptrim/cfd_io.h in SI units and body-frame coordinates as HDF5 + XDMF
+ * flaptrim/ns_io.h in SI units and body-frame coordinates as HDF5 + XDMF
  * frames (io/h5fields.h), and the inflow ratio on planes parallel to the
  * stroke plane (docs/theory.md §9).
  *
@@ -7,7 +7,7 @@
  * relative to the CG [m] (x forward, y right, z down): box point x_box [R]
  * is at (x_box − origin) R. Velocity [m/s] is that of the air relative to
  * the body, in body axes (the free stream −V_B included); vorticity [1/s];
- * pressure [Pa], ρ (R f)² p with the gauge of cfd_io.h (zero box mean);
+ * pressure [Pa], ρ (R f)² p with the gauge of ns_io.h (zero box mean);
  * Q [1/s²]; mask [-] = Σ χ. Times [s].
  *
  * Series in the directory: "fields" (3-D: u, vorticity, p, Q, mask) and,

@@ -1,4 +1,4 @@
-/* Loads of the solid parts (flaptrim/cfd.h, ft_ns_loads).
+/* Loads of the solid parts (flaptrim/ns.h, ft_ns_loads).
  *
  * Force of the fluid on part p (ρ = 1), Engels et al. 2016 eq. (2.7):
  *   F_p = ∫ (χ_p/C_η)(u − u_s) dV + d/dt ∫ χ_p u_s dV.

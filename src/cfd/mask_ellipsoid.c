@@ -1,5 +1,5 @@
 /* Mask provider: a rigidly moving ellipsoid (a sphere when the semi-axes
- * are equal) with a smoothed edge (flaptrim/cfd.h, ft_ns_ellipsoid).
+ * are equal) with a smoothed edge (flaptrim/ns.h, ft_ns_ellipsoid).
  *
  * At time t, centre c(t) = c0 + V (t − t0) and axes e_j(t) = R(t) e_j(0),
  * R(t) the rotation by |Ω| (t − t0) about Ω/|Ω| (Rodrigues). A point x has

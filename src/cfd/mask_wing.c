@@ -1,5 +1,5 @@
 /* Mask provider: a flapping wing, a thin plate of the planform moving with
- * the wing kinematics relative to the body (flaptrim/cfd_insect.h). */
+ * the wing kinematics relative to the body (flaptrim/cfd_masks.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,7 +9,7 @@
 #include "cfd/solver.h"
 #include "cfd/wing_strips.h"
 #include "core/linalg.h"
-#include "flaptrim/cfd_insect.h"
+#include "flaptrim/cfd_masks.h"
 
 typedef struct {
     ft_cfd_wing w;

@@ -167,7 +167,7 @@ static ft_status part_box(ft_ns_solver *s, ft_ns_part *p, double t, ft_error *er
 }
 
 /* Fill the part's arrays plane by plane (z), planes shared among the
- * threads; the provider must be reentrant (cfd.h). */
+ * threads; the provider must be reentrant (ns.h). */
 static ft_status part_fill(ft_ns_solver *s, ft_ns_part *p, double t, ft_error *err)
 {
     ft_status first = FT_OK;

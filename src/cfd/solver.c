@@ -1,5 +1,5 @@
 /* Navier–Stokes solver: options, memory estimate, life cycle, initial
- * velocity, getters (flaptrim/cfd.h). */
+ * velocity, getters (flaptrim/ns.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -133,7 +133,7 @@ void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3])
     }
 }
 
-/* Memory estimate (flaptrim/cfd.h: ft_ns_memory_estimate), next to the
+/* Memory estimate (flaptrim/ns.h: ft_ns_memory_estimate), next to the
  * allocations of ft_ns_create it counts, which call it.
  *
  * Four vector fields of the FFT layer's size (state û, the carried

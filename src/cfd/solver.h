@@ -1,4 +1,4 @@
-/* Private state of the Navier–Stokes solver (flaptrim/cfd.h), shared by
+/* Private state of the Navier–Stokes solver (flaptrim/ns.h), shared by
  * the files of src/cfd/. One idea per file:
  *   solver.c      options, memory estimate, create/destroy, initial
  *                 velocity, getters
@@ -31,7 +31,7 @@
 
 #include "cfd/fft.h"
 #include "cfd/grid.h"
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 /* A registered solid part. */
 typedef struct {

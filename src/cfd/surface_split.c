@@ -1,5 +1,5 @@
-/* Pressure and viscous loads of the solid parts (flaptrim/cfd_io.h,
- * flaptrim/cfd_insect.h; docs/theory.md §9, "Pressure and viscous loads").
+/* Pressure and viscous loads of the solid parts (flaptrim/ns_io.h,
+ * flaptrim/cfd_masks.h; docs/theory.md §9, "Pressure and viscous loads").
  *
  * Surface integrals. On a solid part with outward unit normal n, with
  * ρ = 1 and the strain rate S = (∇u + ∇uᵀ)/2, the fluid's force is
@@ -44,7 +44,7 @@
  * viscosity is thus that of the stresses on the outer surface of the
  * smoothed body, the surface on which the body acts.
  *
- * The pressure is the solver's (flaptrim/cfd_io.h): Π̂ = −i k·N̂/|k|² from
+ * The pressure is the solver's (flaptrim/ns_io.h): Π̂ = −i k·N̂/|k|² from
  * the unprojected right-hand side N at the current time, p = Π − |u|²/2
  * (the constant gauge has no gradient), so
  *   f_p = −∇Π + ∇(|u|²/2),
@@ -67,8 +67,8 @@
 #include "cfd/rhs.h"
 #include "cfd/solver.h"
 #include "cfd/wing_strips.h"
-#include "flaptrim/cfd_insect.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/cfd_masks.h"
+#include "flaptrim/ns_io.h"
 
 /* out ← −ν kd² û_c: the Fourier coefficients of ν ∇²u_c. */
 static void laplacian_hat(const ft_ns_solver *s, int c, double *out)

@@ -1,4 +1,4 @@
-/* Spanwise strips of a wing part (private; flaptrim/cfd_insect.h has the
+/* Spanwise strips of a wing part (private; flaptrim/cfd_masks.h has the
  * public span loads built on the same assignment). */
 #ifndef FT_CFD_WING_STRIPS_H
 #define FT_CFD_WING_STRIPS_H

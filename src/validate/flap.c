@@ -30,8 +30,8 @@
 
 #include "core/linalg.h"
 #include "flaptrim/case.h"
-#include "flaptrim/cfd.h"
-#include "flaptrim/cfd_insect.h"
+#include "flaptrim/ns.h"
+#include "flaptrim/cfd_masks.h"
 #include "flaptrim/qs.h"
 #include "validate/internal.h"
 

@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "validate/internal.h"
 
 typedef struct {

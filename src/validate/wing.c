@@ -19,8 +19,8 @@
 #include <string.h>
 
 #include "flaptrim/case.h"
-#include "flaptrim/cfd.h"
-#include "flaptrim/cfd_insect.h"
+#include "flaptrim/ns.h"
+#include "flaptrim/cfd_masks.h"
 #include "validate/internal.h"
 
 typedef struct {

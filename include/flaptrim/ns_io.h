@@ -1,4 +1,4 @@
-/* flaptrim/cfd_io.h — the Navier–Stokes solver's state on disk, and the
+/* flaptrim/ns_io.h — the Navier–Stokes solver's state on disk, and the
  * flow fields derived from it (docs/theory.md §10.10,
  * docs/fields-and-checkpoints.md).
  *
@@ -29,13 +29,13 @@
  * with ρ = 1. In a rotating frame (turns) p is the reduced pressure: the
  * centrifugal potential −½|Ω × x|² is in Π too.
  */
-#ifndef FLAPTRIM_CFD_IO_H
-#define FLAPTRIM_CFD_IO_H
+#ifndef FLAPTRIM_NS_IO_H
+#define FLAPTRIM_NS_IO_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,4 +1,4 @@
-/* flaptrim/cfd.h — incompressible Navier–Stokes solver for flapping wings:
+/* flaptrim/ns.h — incompressible Navier–Stokes solver for flapping wings:
  * Fourier pseudo-spectral discretisation with volume penalization, in the
  * FLUSI family (Engels et al. 2016). docs/theory.md §10 has every
  * equation and sign convention; the summary:
@@ -52,8 +52,8 @@
  * process-wide, so create solvers from one thread at a time (stepping
  * different solvers concurrently is fine).
  */
-#ifndef FLAPTRIM_CFD_H
-#define FLAPTRIM_CFD_H
+#ifndef FLAPTRIM_NS_H
+#define FLAPTRIM_NS_H
 
 #include <stddef.h>
 

@@ -1,4 +1,4 @@
-/* flaptrim/cfd_insect.h — the insect's solid parts for the Navier–Stokes
+/* flaptrim/cfd_masks.h — the insect's solid parts for the Navier–Stokes
  * solver: flapping wings as thin plates of the planform, the body as an
  * ellipsoid (docs/theory.md §9).
  *
@@ -8,11 +8,11 @@
  * in the box. The air moves past the body (the imposed mean flow), the
  * wings move relative to the body with the kinematics.
  */
-#ifndef FLAPTRIM_CFD_INSECT_H
-#define FLAPTRIM_CFD_INSECT_H
+#ifndef FLAPTRIM_CFD_MASKS_H
+#define FLAPTRIM_CFD_MASKS_H
 
-#include "flaptrim/cfd.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/ns.h"
+#include "flaptrim/ns_io.h"
 #include "flaptrim/kinematics.h"
 #include "flaptrim/vehicle.h"
 
@@ -25,7 +25,7 @@ extern "C" {
  *   chi = S(|zeta| - t/2) S(max(d_chord, d_span)),
  *   d_chord = max(xi - x0 c(r), -(1 - x0) c(r) - xi),
  *   d_span  = max(r0 - r, r - R),
- * S the smoothed step of flaptrim/cfd.h (half-width h), and the solid
+ * S the smoothed step of flaptrim/ns.h (half-width h), and the solid
  * velocity u_s = omega x (x - hinge), omega the wing's rate relative to the
  * body. */
 typedef struct {
@@ -58,7 +58,7 @@ ft_status ft_cfd_add_wing(ft_ns_solver *s, const ft_cfd_wing *w, int *part_id, f
 ft_status ft_cfd_wing_span_loads(ft_ns_solver *s, int part, const double *const u[3], int nbins,
                                  double *force, double *power, ft_error *err);
 
-/* The pressure/viscous split (flaptrim/cfd_io.h, ft_ns_part_split) of wing
+/* The pressure/viscous split (flaptrim/ns_io.h, ft_ns_part_split) of wing
  * `part` by spanwise strip: strips[j] for the nbins strips of
  * ft_cfd_wing_span_loads, from the densities of ft_ns_split_density at the
  * solver's current time. Solver units (force and power of each strip, not
