@@ -26,7 +26,7 @@
 
 #include "cfd_fixtures.h"
 #include "flaptrim/ns_io.h"
-#include "io/fsutil.h"
+#include "flaptrim/output.h"
 
 #ifndef FT_BINARY_DIR
 #define FT_BINARY_DIR "."

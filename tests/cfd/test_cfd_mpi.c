@@ -1,4 +1,5 @@
-/* 1 rank against 2 ranks: the Navier–Stokes solver on FFTW-MPI's slab
+/* Private units on purpose (cfd/fft.h); otherwise the public API.
+ * 1 rank against 2 ranks: the Navier–Stokes solver on FFTW-MPI's slab
  * decomposition reproduces the one-process solver to round-off.
  *
  * Run under `mpiexec -n 2` (CTest does; on one rank the 2-rank half is

@@ -1,4 +1,5 @@
-/* Tests for io/h5fields and io/checkpoint: HDF5 field files and their XDMF
+/* Private units on purpose (io/checkpoint.h, io/fsutil.h, io/h5fields.h); otherwise the public API.
+ * Tests for io/h5fields and io/checkpoint: HDF5 field files and their XDMF
  * sidecars, temporal collections, slabs, planes; checkpoints' round trip,
  * integrity checks (truncation, flipped bytes, wrong magic, wrong case,
  * wrong grid), atomic replacement and PATH.prev. Scratch files live under

@@ -1,4 +1,5 @@
-/* Quasi-steady airloads: coefficient fits, symmetry, scaling laws and the
+/* Private units on purpose (qs/coefficients.h); otherwise the public API.
+ * Quasi-steady airloads: coefficient fits, symmetry, scaling laws and the
  * cycle averages theory predicts for each term. */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,4 +1,5 @@
-/* Wing kinematics (flaptrim/kinematics.h): motion laws, their analytic
+/* Private units on purpose (core/linalg.h); otherwise the public API.
+ * Wing kinematics (flaptrim/kinematics.h): motion laws, their analytic
  * rates against finite differences, the wing frames, angular velocity and
  * acceleration against finite differences of the rotation matrices, mirror
  * symmetry and the sign conventions of docs/theory.md §3.

@@ -1,4 +1,5 @@
-/* Tests for src/io: atomic files and output sets, mkdir -p, CSV, JSON, PNG
+/* Private units on purpose (io/fsutil.h); otherwise the public API.
+ * Tests for src/io: atomic files and output sets, mkdir -p, CSV, JSON, PNG
  * plots. Scratch files live under FT_BINARY_DIR/test_io_scratch. */
 #define _POSIX_C_SOURCE 200809L
 

@@ -1,4 +1,5 @@
-/* The external-solver model (flaptrim/external.h): the coupled trim through
+/* Private units on purpose (io/fsutil.h); otherwise the public API.
+ * The external-solver model (flaptrim/external.h): the coupled trim through
  * files and a command equals the in-process coupling and the direct trim of
  * the command's model; malformed airloads files and failing commands are
  * rejected with messages naming the file, line and column. The command is
@@ -64,7 +65,7 @@ static double seconds(void)
  * exactly; the resampling onto the same phases has weight 0. So the
  * external coupling must repeat the in-process one to the last bit
  * (asserted: 1e-12 rad per variable and iteration), and like
- * tests/test_couple.c reach the direct trim of the model within 1e-8 rad
+ * tests/couple/test_couple.c reach the direct trim of the model within 1e-8 rad
  * at tight coupling tolerances (measured there: 2e-10 rad), or 0.01 deg in
  * at most 6 iterations at the defaults. */
 static void run_case(const char *sub, double speed, int tight)

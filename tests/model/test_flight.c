@@ -1,4 +1,5 @@
-/* Steady flight conditions (flaptrim/flight.h, docs/theory.md §4): body
+/* Private units on purpose (core/linalg.h); otherwise the public API.
+ * Steady flight conditions (flaptrim/flight.h, docs/theory.md §4): body
  * velocity, rates, gravity and acceleration for hover, level flight,
  * climb and turns, the 3-2-1 Euler matrix, and input validation.
  *

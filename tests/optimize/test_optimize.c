@@ -1,4 +1,5 @@
-/* The least-power trim (flaptrim/optimize.h): the SQP core on synthetic
+/* Private units on purpose (optimize/sqp.h); otherwise the public API.
+ * The least-power trim (flaptrim/optimize.h): the SQP core on synthetic
  * objectives with known optima, the QS optimum against the closed form of
  * the translational whole-wing model, bounds and kinematic limits that
  * bind, every optimum a trim, no worse than the plain trim, and the

@@ -1,4 +1,5 @@
-/* FFT layer of the Navier–Stokes solver (src/cfd/fft.h) and the wavenumber
+/* Private units on purpose (cfd/fft.h, cfd/grid.h); otherwise the public API.
+ * FFT layer of the Navier–Stokes solver (src/cfd/fft.h) and the wavenumber
  * tables (src/cfd/grid.h): round trip, where each mode lands in the
  * Fourier layout, spectral derivatives, Parseval, threads.
  *

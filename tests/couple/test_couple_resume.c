@@ -1,4 +1,5 @@
-/* Resuming a coupled trim exactly (docs/coupling.md, "Interrupting and
+/* Private units on purpose (io/json_exact.h); otherwise the public API.
+ * Resuming a coupled trim exactly (docs/coupling.md, "Interrupting and
  * resuming"): the JSON form of the recorded numbers reads back bit for
  * bit, and the coupling loop, handed an earlier run's record of every
  * iteration through its cache, repeats that run bit for bit without

@@ -1,4 +1,5 @@
-/* Tests of the modules' option checks (ft_*_options_check) and of the
+/* Private units on purpose (case/case_keys.h); otherwise the public API.
+ * Tests of the modules' option checks (ft_*_options_check) and of the
  * defaults' one home, the key table (case/case_keys.c).
  *
  * Each check takes its defaults and every value on a closed limit, and

@@ -1,4 +1,5 @@
-/* The study layer through its library API (flaptrim/study.h), without the
+/* Private units on purpose (io/fsutil.h); otherwise the public API.
+ * The study layer through its library API (flaptrim/study.h), without the
  * CLI: a coupled trim with an external high-fidelity model built by
  * ft_study_hf_model_create, stopped through the hooks' stop request and
  * resumed from its store, ends with the same numbers and files as the run

@@ -1,4 +1,5 @@
-/* Tests of core/units.h: every unit round-trips, known conversions,
+/* Private units on purpose (core/units.h); otherwise the public API.
+ * Tests of core/units.h: every unit round-trips, known conversions,
  * scientific notation, lists, and every class of bad input says what was
  * expected and leaves the output alone. */
 #include <stdarg.h>

@@ -1,4 +1,5 @@
-/* Checkpoints and flow fields of the Navier–Stokes solver and the CFD
+/* Private units on purpose (io/h5fields.h); otherwise the public API.
+ * Checkpoints and flow fields of the Navier–Stokes solver and the CFD
  * model (flaptrim/ns_io.h, flaptrim/cfd_model.h):
  *  - a run restored from a checkpoint and continued gives the
  *    uninterrupted run's loads and velocity bit for bit, and computing the
@@ -36,7 +37,7 @@
 
 #include "cfd_fixtures.h"
 #include "flaptrim/ns_io.h"
-#include "io/fsutil.h"
+#include "flaptrim/output.h"
 #include "io/h5fields.h"
 
 #ifndef FT_BINARY_DIR

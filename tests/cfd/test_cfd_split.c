@@ -1,6 +1,6 @@
 /* Pressure/viscous split of the loads (flaptrim/ns_io.h, src/cfd/surface_split.c,
  * docs/theory.md §9 "Pressure and viscous loads") on a fixed sphere in a
- * uniform stream, the set-up of tests/test_cfd_sphere.c (D = U = 1, box
+ * uniform stream, the set-up of tests/cfd/test_cfd_sphere.c (D = U = 1, box
  * 4 D, sponge 0.5 D, mask edge h = Δx, C_η = (K Δx)²/ν), 1 thread:
  *
  *  - the sum F_p + F_v of the surface integrals (taken on the outer level

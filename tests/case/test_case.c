@@ -1,4 +1,5 @@
-/* Tests of case files (flaptrim/case.h, case/case_keys.h, case/suggest.h).
+/* Private units on purpose (case/case_keys.h, case/suggest.h, core/units.h); otherwise the public API.
+ * Tests of case files (flaptrim/case.h, case/case_keys.h, case/suggest.h).
  *
  * The key table is checked against the code (defaults, ranges, choices,
  * units, examples); good files and the examples load with the expected
