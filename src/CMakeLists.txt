@@ -1,11 +1,11 @@
 # libflaptrim: one list per module; the CLI is a thin program on top.
 set(FT_CORE core/status.c core/units.c core/option_check.c)
-set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c case/suggest.c
+set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c case/module_defaults.c case/suggest.c
     case/case_hash.c)
 set(FT_MODEL model/planform.c model/vehicle.c model/kinematics.c model/flight.c)
 set(FT_AERO aero/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
 set(FT_TRIM trim/trim_options.c trim/equations.c trim/trim.c trim/uncertainty.c)
-set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c)
+set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c couple/kinematics_file.c)
 set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize/nested.c
   optimize/simultaneous.c)
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
@@ -13,7 +13,7 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
   io/h5_plumbing.c io/h5fields_layout.c io/h5fields_writer.c io/h5fields_frame.c io/h5fields_xdmf.c
   io/h5fields_read.c io/checkpoint_hash.c io/checkpoint_item.c io/checkpoint_seal.c
   io/checkpoint_write.c io/checkpoint_read.c
-  io/kinematics_file.c io/airloads_file.c)
+  io/airloads_file.c)
 set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c

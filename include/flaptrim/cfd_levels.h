@@ -56,6 +56,8 @@ typedef struct {
     ft_rich_options rich;  /* formal order and band (default 1; 0.5..3)   */
 } ft_cfd_levels_options;
 
+/* The defaults: the [cfd] levels rows of the key table, their one home (defined
+ * in the case layer, src/case/module_defaults.c). */
 void ft_cfd_levels_options_default(ft_cfd_levels_options *o);
 
 /* What ft_cfd_levels_create needs of `o`: FT_OK, or FT_ERANGE / FT_EINVAL

@@ -156,6 +156,8 @@ typedef struct {
                               (default one plane at 0.5)                   */
 } ft_cfd_options;
 
+/* The defaults: the [cfd] rows of the key table, their one home (defined
+ * in the case layer, src/case/module_defaults.c). */
 void ft_cfd_options_default(ft_cfd_options *o);
 
 /* What ft_cfd_create needs of `o` (the solver checks its own options
@@ -163,7 +165,8 @@ void ft_cfd_options_default(ft_cfd_options *o);
  * ("a|b" for a rule across two) in err->key. */
 ft_status ft_cfd_options_check(const ft_cfd_options *o, ft_error *err);
 
-/* The CFD model; ft_aero_evaluate runs the solver. */
+/* The CFD model; ft_aero_evaluate runs the solver. `opt` is required
+ * (FT_EINVAL for NULL). */
 ft_status ft_cfd_create(const ft_cfd_options *opt, ft_aero_model **out, ft_error *err);
 
 /* What the last evaluation did, for reports: every step's loads (SI, body

@@ -81,6 +81,8 @@ typedef struct {
     double q_floor;       /* instantaneous q floor, fraction (default 0.05) */
 } ft_couple_options;
 
+/* The defaults: the [coupling] loop rows of the key table, their one home (defined
+ * in the case layer, src/case/module_defaults.c). */
 void ft_couple_options_default(ft_couple_options *o);
 
 /* What ft_couple_run needs of `o`: FT_OK, or FT_ERANGE / FT_EINVAL with the
@@ -117,6 +119,8 @@ typedef struct {
                                 HF model's noise (default 1 deg)           */
 } ft_coupling_options;
 
+/* The defaults: the [coupling] rows of the key table, their one home (defined
+ * in the case layer, src/case/module_defaults.c). */
 void ft_coupling_options_default(ft_coupling_options *o);
 
 /* ft_couple_options_check and the rest of [coupling]: FT_OK, or FT_ERANGE /

@@ -69,14 +69,16 @@ typedef struct {
 } ft_qs_options;
 
 /* Defaults: blade element, default fit, all terms on (impulse added mass),
- * no inflow, 20 strips. */
+ * no inflow, 20 strips — the [qs] rows of the key table, their one home
+ * (defined in the case layer, src/case/module_defaults.c). */
 void ft_qs_options_default(ft_qs_options *opt);
 
 /* What ft_qs_create needs of `opt`: FT_OK, or FT_ERANGE / FT_EINVAL with
  * the field's case-file key in err->key. */
 ft_status ft_qs_options_check(const ft_qs_options *opt, ft_error *err);
 
-/* Create a QS model (contract of flaptrim/aero.h). */
+/* Create a QS model (contract of flaptrim/aero.h); `opt` is required
+ * (FT_EINVAL for NULL). */
 ft_status ft_qs_create(const ft_qs_options *opt, ft_aero_model **out, ft_error *err);
 
 /* Induced inflow of the last evaluation [m/s] (0 without inflow model). */

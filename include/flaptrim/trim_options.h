@@ -46,6 +46,8 @@ typedef struct {
     double body_pitch_limit;           /* |theta_B| <= this [rad]          */
 } ft_trim_options;
 
+/* The defaults: the [trim] rows of the key table, their one home (defined
+ * in the case layer, src/case/module_defaults.c). */
 void ft_trim_options_default(ft_trim_options *opt);
 
 /* What ft_trim_solve and ft_trim_jacobian need of `opt`: FT_OK, or

@@ -3,7 +3,7 @@
  * To add a key: add one entry below. Its default text is the one home of the
  * default: ft_case_keys_defaults applies it as if it were written in a case
  * file, and ft_case_default and the modules' *_options_default take their
- * values from there. tests/test_case.c checks that the range text and the
+ * values from there. tests/case/test_case.c checks that the range text and the
  * enum choices agree with the code.
  */
 #include "case/case_keys.h"
@@ -517,7 +517,7 @@ int ft_case_keys_size(void) { return N_OF(table); }
 /* Every entry's default text applied onto zeros, as if written in a case
  * file (unused chord-table entries are NaN, see put_chord_list); an entry
  * without one (the chord table, paths, the external command, field phases)
- * keeps its zero. The texts parse (tests/test_case.c), so no status. */
+ * keeps its zero. The texts parse (tests/case/test_case.c), so no status. */
 void ft_case_keys_defaults(ft_case *c)
 {
     memset(c, 0, sizeof *c);

@@ -752,11 +752,10 @@ ft_status ft_cfd_create(const ft_cfd_options *opt, ft_aero_model **out, ft_error
     if (!out)
         return ft_error_set(err, FT_EINVAL, "ft_cfd_create: NULL output");
     *out = NULL;
-    ft_cfd_options o;
-    if (opt)
-        o = *opt;
-    else
-        ft_cfd_options_default(&o);
+    if (!opt)
+        return ft_error_set(err, FT_EINVAL,
+                            "ft_cfd_create: NULL options (ft_cfd_options_default gives the defaults)");
+    ft_cfd_options o = *opt;
     ft_status st = ft_cfd_options_check(&o, err);
     if (st != FT_OK)
         return st;

@@ -6,19 +6,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "case/case_keys.h"
 #include "cfd/cfd_options.h"
 #include "core/option_check.h"
-
-/* The [cfd] keys' defaults; the CG placed by the box (origin < 0), which
- * no key sets. */
-void ft_cfd_options_default(ft_cfd_options *o)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *o = c.cfd;
-    o->origin[0] = o->origin[1] = o->origin[2] = -1.0;
-}
 
 /* Grid axes: 0 (automatic) or at least 8 points; box lengths >= 0. */
 static ft_status check_box(const ft_cfd_options *o, ft_error *err)

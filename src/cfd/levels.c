@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "case/case_keys.h"
 #include "cfd/levels_impl.h"
 #include "core/option_check.h"
 #include "flaptrim/cfd_domain.h"
@@ -35,17 +34,6 @@ const char *ft_level_quantity_name(int q)
     static const char *const names[FT_LEVEL_Q_COUNT] = {"Fx_N",  "Fy_N",  "Fz_N", "Mx_Nm",
                                                         "My_Nm", "Mz_Nm", "P_W",  "lift_N"};
     return q >= 0 && q < FT_LEVEL_Q_COUNT ? names[q] : "?";
-}
-
-/* The keys' defaults (the key table is their one home); the order band
- * and floor, which no key sets, are Richardson's. */
-void ft_cfd_levels_options_default(ft_cfd_levels_options *o)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *o = c.cfd_levels;
-    ft_rich_options_default(&o->rich);
-    o->rich.p_formal = c.cfd_levels.rich.p_formal;
 }
 
 /* 1..FT_CFD_LEVELS_MAX levels refined by 1.5 or 2, a known C_eta rule,

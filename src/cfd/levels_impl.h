@@ -1,7 +1,7 @@
 /* Private to the levels model (src/cfd/levels.c) and its unit test: the
  * model of one level is made by a factory, ft_cfd_create for the CLI and
  * the library, a model with a manufactured grid error in
- * tests/test_cfd_levels.c (which checks the machinery on a known order). */
+ * tests/cfd/test_cfd_levels.c (which checks the machinery on a known order). */
 #ifndef FT_CFD_LEVELS_IMPL_H
 #define FT_CFD_LEVELS_IMPL_H
 

@@ -30,7 +30,7 @@
  * so ∫ w (f_p + f_v) = ∫ w Du/Dt + ∫ w (χ/C_η)(u − u_s). The weight w = χ
  * itself (∫ p ∇χ dV: the surface integral averaged over the level sets of
  * χ through the layer) catches only ∫ (χ²/C_η)(u − u_s): half the drag of
- * a sphere at 32³–48³ (measured, tests/test_cfd_split.c), since each level
+ * a sphere at 32³–48³ (measured, tests/cfd/test_cfd_split.c), since each level
  * surface encloses only the penalization inside it. The surface that
  * encloses the whole penalization force is the outer edge of the layer,
  * the level χ → 0⁺: w = 1 where χ > 0, 0 elsewhere (the mask's support on

@@ -5,7 +5,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "case/case_keys.h"
 #include "core/option_check.h"
 #include "flaptrim/couple.h"
 
@@ -14,21 +13,6 @@ static const char *const hf_names[FT_HF_COUNT] = {"cfd", "qs", "external"};
 const char *ft_hf_solver_name(ft_hf_solver s)
 {
     return (s >= 0 && s < FT_HF_COUNT) ? hf_names[s] : NULL;
-}
-
-/* The [coupling] keys' defaults, whose one home is the key table. */
-void ft_coupling_options_default(ft_coupling_options *o)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *o = c.coupling;
-}
-
-void ft_couple_options_default(ft_couple_options *o)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *o = c.coupling.opt;
 }
 
 /* What the loop needs: iterations that fit the history, relaxation in

@@ -18,7 +18,7 @@
 
 #include "io/airloads_file.h"
 #include "io/fsutil.h"
-#include "io/kinematics_file.h"
+#include "couple/kinematics_file.h"
 #include "aero/aero_private.h"
 
 extern char **environ;

@@ -30,7 +30,7 @@ static inline void ft_small_sincos(double d, double *s, double *c)
 /* Fits with k a near 2a: given sin 2a and cos 2a (from the velocity
  * components, no trig), sin(k a - p) = sin 2a cos d + cos 2a sin d with
  * d = (k - 2) a - p, small for every fit on a in [0, pi/2]: |d| <= 0.21
- * (tests/test_qs.c checks |d| <= 0.25, where ft_small_sincos is exact to
+ * (tests/qs/test_qs.c checks |d| <= 0.25, where ft_small_sincos is exact to
  * rounding); the same for cos. Branch-free, so the strip loop vectorises. */
 static inline void ft_coef_eval_fast(const ft_coef_fit_data *f, double a, double s2, double c2,
                                      double *cl, double *cd)

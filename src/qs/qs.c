@@ -11,7 +11,6 @@
 
 #include <gsl/gsl_integration.h>
 
-#include "case/case_keys.h"
 #include "core/linalg.h"
 #include "core/option_check.h"
 #include "flaptrim/qs.h"
@@ -37,14 +36,6 @@ const char *ft_qs_variant_name(ft_qs_variant v)
 const char *ft_inflow_name(ft_inflow_model m)
 {
     return (m >= 0 && m < FT_INFLOW_COUNT) ? inflow_names[m] : NULL;
-}
-
-/* The [qs] keys' defaults, whose one home is the key table. */
-void ft_qs_options_default(ft_qs_options *opt)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *opt = c.qs;
 }
 
 enum { QS_MAX_STRIPS = 1000, INFLOW_MAX_ITER = 100 };
@@ -464,11 +455,10 @@ ft_status ft_qs_create(const ft_qs_options *opt, ft_aero_model **out, ft_error *
     if (!out)
         return ft_error_set(err, FT_EINVAL, "ft_qs_create: NULL output");
     *out = NULL;
-    ft_qs_options o;
-    if (opt)
-        o = *opt;
-    else
-        ft_qs_options_default(&o);
+    if (!opt)
+        return ft_error_set(err, FT_EINVAL,
+                            "ft_qs_create: NULL options (ft_qs_options_default gives the defaults)");
+    ft_qs_options o = *opt;
     ft_status st = ft_qs_options_check(&o, err);
     if (st != FT_OK)
         return st;

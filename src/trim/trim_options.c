@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "case/case_keys.h"
 #include "core/option_check.h"
 #include "flaptrim/status.h"
 #include "flaptrim/trim.h"
@@ -21,14 +20,6 @@ const char *ft_trim_var_name(ft_trim_var v)
 const char *ft_trim_equations_name(ft_trim_equations e)
 {
     return (e >= 0 && e < FT_TRIM_EQ_COUNT) ? eq_names[e] : NULL;
-}
-
-/* The [trim] keys' defaults, whose one home is the key table. */
-void ft_trim_options_default(ft_trim_options *opt)
-{
-    ft_case c;
-    ft_case_keys_defaults(&c);
-    *opt = c.trim;
 }
 
 /* What the solver needs (the case file's ranges are narrower): a known

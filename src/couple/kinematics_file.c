@@ -1,5 +1,5 @@
-/* The kinematics file of an external evaluation (io/kinematics_file.h). */
-#include "io/kinematics_file.h"
+/* The kinematics file of an external evaluation (couple/kinematics_file.h). */
+#include "couple/kinematics_file.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* io/kinematics_file.h — private: the kinematics file flaptrim writes for an
+/* couple/kinematics_file.h — private: the kinematics file flaptrim writes for an
  * external high-fidelity solver (docs/coupling.md, "The kinematics file").
  *
  * One CSV file: '#' lines "# name = value" with every parameter (SI units in
@@ -7,8 +7,8 @@
  * pitch psi and deviation theta with first and second time derivatives.
  * Numbers are written with 17 significant digits, so they read back exactly.
  */
-#ifndef FT_IO_KINEMATICS_FILE_H
-#define FT_IO_KINEMATICS_FILE_H
+#ifndef FT_COUPLE_KINEMATICS_FILE_H
+#define FT_COUPLE_KINEMATICS_FILE_H
 
 #include "flaptrim/aero.h"
 
