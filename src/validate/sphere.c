@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "flaptrim/cfd.h"
+#include "flaptrim/richardson.h"
 #include "validate/internal.h"
 
 typedef struct {
@@ -29,18 +30,29 @@ typedef struct {
 } sphere_plan;
 
 /* Per level (smoke, quick, full): Re 40 and 100 (smoke) or 10, 40, 75,
- * 100 on two grids in the 4 D box, three grids in the 8 D box (full).
+ * 100 (quick) on two grids in the 4 D box; Re 20, 40, 100 on three grids
+ * of a constant ratio 4/3 (72^3, 96^3, 128^3: D = 9, 12, 16 Δx, the
+ * centre 0.375 L a grid point on each) in the 8 D box (full), whose
+ * periodic images add ~0.6 % at Re 40 (docs/validation.md).
  * Tolerances of C_D, quick: 1.25 × the measured error at 48^3 in the 4 D
  * box, rounded up to 0.05 (docs/validation.md); smoke (32^3): 1.25 × that
- * of 32^3; full: the finest grid of the 8 D box is within the quick bounds
- * too, the sharp test being the extrapolated value (6 %). The smoke
- * level's re[] keeps the last two of the full list (reported, not run). */
+ * of 32^3; full: the finest grid within the quick bounds (Re 20: that of
+ * Re 10), the sharp test being the extrapolated value (tol_extrap). The
+ * smoke level's re[] keeps the last two of the quick list (reported, not
+ * run). */
 static const sphere_plan plans[FT_VAL_LEVELS] = {
     [FT_VALIDATE_SMOKE] = {2, 2, {24, 32}, {40, 100, 75, 100}, 4.0, {0.40, 0.70}, 0.3},
     [FT_VALIDATE_QUICK] = {4, 2, {32, 48}, {10, 40, 75, 100}, 4.0, {0.35, 0.30, 0.40, 0.45}, 0.2},
-    [FT_VALIDATE_FULL] = {4, 3, {64, 96, 128}, {10, 40, 75, 100}, 8.0, {0.35, 0.30, 0.40, 0.45},
-                          0.2},
+    [FT_VALIDATE_FULL] = {3, 3, {72, 96, 128}, {20, 40, 100}, 8.0, {0.35, 0.30, 0.45}, 0.2},
 };
+
+/* Full level: the Richardson-extrapolated C_D within 3 % of Clift at
+ * every Re 20–100 (issue 10, item 5(b); the budget: residual blockage of
+ * the 8 D box ~0.6 % at Re 40, the correlation's own scatter a few %),
+ * with an observed order in the band of flaptrim/richardson.h's default
+ * [0.5, 3] (Celik et al. 2008: outside it the grids are not in the
+ * asymptotic range and the extrapolation means nothing). */
+static const double tol_extrap = 0.03;
 
 static double run_time(double re) { return 4.0 + 0.04 * re; }
 
@@ -159,6 +171,7 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
     ft_val_case vc;
     ft_val_case_begin(&vc, o, "sphere", p.n_re * p.n_grids, total);
     ft_status st = FT_OK;
+    double gci[FT_VAL_SPHERE_RE]; /* U / |C_D extrapolated| (Celik's GCI_fine) */
     for (int i = 0; i < p.n_re && st == FT_OK; i++) {
         r->cd_ref[i] = ft_clift_sphere_cd(p.re[i]);
         r->wake_ref[i] = ft_sphere_wake_length_ref(p.re[i]);
@@ -179,15 +192,23 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
             if (g == p.n_grids - 1)
                 r->n_line = sr.n_line;
         }
-        r->cd_extrap[i] = r->cd_order[i] = NAN;
+        r->cd_extrap[i] = r->cd_order[i] = gci[i] = NAN;
         if (st == FT_OK && p.n_grids == 3) {
+            /* finest first, as ft_gci wants; its default band [0.5, 3] */
             double h[3], c[3];
             for (int g = 0; g < 3; g++) {
-                h[g] = p.box_D / p.grid[g];
-                c[g] = r->cd[i][g];
+                h[g] = p.box_D / p.grid[2 - g];
+                c[g] = r->cd[i][2 - g];
             }
+            ft_rich_result rr;
             ft_error e2;
-            ft_richardson(h, c, &r->cd_order[i], &r->cd_extrap[i], &e2);
+            if (ft_gci(3, h, c, NULL, &rr, &e2) == FT_OK) {
+                r->cd_order[i] = rr.order;
+                if (rr.status == FT_RICH_THREE_GRID) {
+                    r->cd_extrap[i] = rr.extrapolated;
+                    gci[i] = rr.error_bar / fabs(rr.extrapolated);
+                }
+            }
         }
     }
     if (st != FT_OK)
@@ -206,9 +227,15 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
                               fabs(r->cd[i][0] / r->cd_ref[i] - 1.0),
                               fabs(r->cd[i][gf] / r->cd_ref[i] - 1.0), 0.0);
         if (p.n_grids == 3) {
-            snprintf(q, sizeof q, "C_D Richardson-extrapolated, Re %g", p.re[i]);
-            ft_validate_add_check(&r->checks, FT_CHECK_RELATIVE, q, clift, r->cd_ref[i],
-                                  r->cd_extrap[i], 0.06);
+            snprintf(q, sizeof q, "C_D Richardson-extrapolated, Re %g (GCI_fine %.1f %%)",
+                     p.re[i], 100.0 * gci[i]);
+            ft_validate_add_check(&r->checks, FT_CHECK_RELATIVE, q,
+                                  "Clift et al. 1978; 3 %: issue 10 item 5(b)", r->cd_ref[i],
+                                  r->cd_extrap[i], tol_extrap);
+            snprintf(q, sizeof q, "observed order of C_D, Re %g (band 0.5-3)", p.re[i]);
+            ft_validate_add_check(&r->checks, FT_CHECK_ABSOLUTE, q,
+                                  "asymptotic range (Celik et al. 2008)", 1.75, r->cd_order[i],
+                                  1.25);
         }
         snprintf(q, sizeof q, "C_D drift over the last D/U, Re %g, %d^3", p.re[i], nf);
         ft_validate_add_check(&r->checks, FT_CHECK_BELOW, q, "steady state", 0.01, r->drift[i][gf],
