@@ -2,8 +2,9 @@
  * the QS model against published references (docs/validation.md), after
  * chapters 4 and 5 of the dissertation:
  *
- *   1. sphere at Re = 10, 40, 75, 100: drag against Clift, Grace & Weber
- *      (1978), recirculation length on the wake axis;
+ *   1. sphere at Re = 10, 40, 75, 100 (smoke, quick) or 20, 40, 100 on three
+ *      grids (full, with the extrapolated drag): drag against Clift, Grace &
+ *      Weber (1978), recirculation length on the wake axis;
  *   2. impulsively started Drosophila-planform wing (AR 2.8, α = 30°,
  *      Re = 300): lift and drag histories, lift peak near t U / c̄ ≈ 2;
  *   3. single hovering flapping wing (3 mm, 0.75 mm root offset,
