@@ -10,7 +10,7 @@ set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
 set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c io/loads_io.c io/h5fields.c io/checkpoint.c
   io/kinematics_file.c io/airloads_file.c)
-set(FT_CFD cfd/fft_fftw.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
+set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)

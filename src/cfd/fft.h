@@ -25,6 +25,25 @@
  *    rank owns outer indices slow0 .. slow0 + n_slow_local − 1.
  * Code that loops over Fourier space reads the axis of each index from the
  * layout, so the same loops serve both backends.
+ *
+ * Mirror (half-box) handles (ft_fft_create_mirror, fft_mirror.c, serial):
+ * for fields even or odd in y about the planes y = 0 and y = L_y/2 of a
+ * box of N_y points (N_y even), only the planes y_m = m Δy, m = 0 .. N_y/2,
+ * and the wavenumbers k_j = 2π j / L_y, j = 0 .. N_y/2, are stored:
+ * layout.n[1] = n_mid = N_y/2 + 1 (layout.mirror = 1), same x–z layout as
+ * the serial backend. Along y an even field goes through a DCT-I (FFTW
+ * REDFT00 on the N_y/2 + 1 planes), an odd one through a DST-I (RODFT00
+ * on the N_y/2 − 1 interior planes; the planes y = 0 and L_y/2 are zero),
+ * then r2c/c2r in (z, x) per plane, scaled so that the stored coefficient
+ * is the full box's: f̂(k_j) of the mirrored field, whose f̂(−k_j) is
+ * +f̂(k_j) (even) or −f̂(k_j) (odd). With
+ *   even: f̂_j = f_0 + (−1)^j f_{N/2} + 2 Σ_{0<m<N/2} f_m cos(2π jm/N)  = REDFT00,
+ *   odd:  f̂_j = −2i Σ_{0<m<N/2} f_m sin(2π jm/N)                      = −i RODFT00,
+ * and the inverses REDFT00 and RODFT00(i f̂), backward(forward(f)) = N f
+ * with N = nx N_y nz, as on the full box; so every spectral operator
+ * written with i k_y (curl, projection, dealiasing, viscous factor) is the
+ * full box's. Sums over the spectrum weight 0 < j < N_y/2 twice; the odd
+ * rows j = 0 and N_y/2 are not part of a field and are ignored.
  */
 #ifndef FT_CFD_FFT_H
 #define FT_CFD_FFT_H
@@ -47,7 +66,11 @@ typedef struct {
     int n_mid;            /* middle indices (all of them)                 */
     size_t field_doubles; /* doubles to allocate per scalar field         */
     int ranks, rank;      /* decomposition (serial backend: 1, 0)        */
+    int mirror;           /* 1: half box in y (n[1] = N_y/2 + 1 planes)   */
 } ft_fft_layout;
+
+/* Parity of a field in y on a mirror handle (ignored on a full box). */
+typedef enum { FT_FFT_EVEN = 0, FT_FFT_ODD = 1 } ft_fft_parity;
 
 /* Whether comm can carry a decomposition with `threads` threads per rank:
  * FT_OK for NULL (serial); with a communicator, FT_EINVAL when this build
@@ -83,6 +106,20 @@ void ft_fft_free_field(double *field);
  * its own field. Each call adds to the counters below. */
 void ft_fft_forward(ft_fft *f, double *field);
 void ft_fft_backward(ft_fft *f, double *field);
+
+/* A mirror handle (see above) for a full-box grid n (n[1] even, >= 4),
+ * serial: FT_EINVAL otherwise. */
+ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort effort,
+                               ft_fft **out, ft_error *err);
+/* Doubles per scalar field of a mirror handle for the full-box grid n. */
+size_t ft_fft_field_doubles_mirror(const int n[3]);
+
+/* The transforms of a field of the given parity in y: on a mirror handle
+ * the DCT-I / DST-I described above, on a full box ft_fft_forward and
+ * ft_fft_backward (parity ignored). ft_fft_forward and ft_fft_backward on
+ * a mirror handle are the even ones. */
+void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity);
+void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity);
 
 /* Transforms performed and wall-clock seconds spent in them. */
 void ft_fft_counters(const ft_fft *f, long *count, double *seconds);

@@ -43,7 +43,7 @@ size_t ft_fft_field_doubles(const int n[3], const ft_ns_comm *comm)
     return 2u * ((size_t)n[0] / 2 + 1) * (size_t)n[1] * (size_t)n[2];
 }
 
-static unsigned planner_flags(ft_ns_fft_effort effort)
+unsigned ft_fft_planner_flags(ft_ns_fft_effort effort)
 {
     switch (effort) {
     case FT_NS_FFT_MEASURE:
@@ -72,7 +72,7 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
     memcpy(L->n, n, sizeof L->n);
     ft_status st = FT_OK;
     if (comm) {
-        if ((st = ft_fft_mpi_plan(f, comm, threads, planner_flags(effort), err)) != FT_OK)
+        if ((st = ft_fft_mpi_plan(f, comm, threads, ft_fft_planner_flags(effort), err)) != FT_OK)
             ft_fft_destroy(&f);
         *out = f;
         return st;
@@ -103,7 +103,7 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
         goto cleanup;
     }
     fftw_plan_with_nthreads(threads);
-    unsigned flags = planner_flags(effort);
+    unsigned flags = ft_fft_planner_flags(effort);
     f->forward = fftw_plan_dft_r2c_3d(n[2], n[1], n[0], scratch, (fftw_complex *)scratch, flags);
     f->backward = fftw_plan_dft_c2r_3d(n[2], n[1], n[0], (fftw_complex *)scratch, scratch, flags);
     fftw_plan_with_nthreads(1);
@@ -127,6 +127,10 @@ void ft_fft_destroy(ft_fft **pf)
         fftw_destroy_plan(f->forward);
     if (f->backward)
         fftw_destroy_plan(f->backward);
+    if (f->y_even)
+        fftw_destroy_plan(f->y_even);
+    if (f->y_odd)
+        fftw_destroy_plan(f->y_odd);
     ft_fft_mpi_free(f->mpi);
     free(f);
     *pf = NULL;
@@ -151,10 +155,16 @@ void ft_fft_free_field(double *field)
         fftw_free(field);
 }
 
-void ft_fft_forward(ft_fft *f, double *field)
+void ft_fft_forward(ft_fft *f, double *field) { ft_fft_forward_parity(f, field, FT_FFT_EVEN); }
+
+void ft_fft_backward(ft_fft *f, double *field) { ft_fft_backward_parity(f, field, FT_FFT_EVEN); }
+
+void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
-    if (f->mpi)
+    if (f->layout.mirror)
+        ft_fft_mirror_forward(f, field, parity);
+    else if (f->mpi)
         ft_fft_mpi_forward(f, field);
     else
         fftw_execute_dft_r2c(f->forward, field, (fftw_complex *)field);
@@ -162,10 +172,12 @@ void ft_fft_forward(ft_fft *f, double *field)
     f->count++;
 }
 
-void ft_fft_backward(ft_fft *f, double *field)
+void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
-    if (f->mpi)
+    if (f->layout.mirror)
+        ft_fft_mirror_backward(f, field, parity);
+    else if (f->mpi)
         ft_fft_mpi_backward(f, field);
     else
         fftw_execute_dft_c2r(f->backward, (fftw_complex *)field, field);

@@ -19,9 +19,19 @@ struct ft_fft {
     ft_fft_layout layout;
     fftw_plan forward, backward;
     ft_fft_mpi *mpi;     /* NULL: serial backend                          */
+    /* mirror handles (fft_mirror.c): forward/backward are the (z, x)
+     * transforms of every y-plane, these the y transforms in place */
+    fftw_plan y_even, y_odd;
     long count;
     double seconds;
 };
+
+/* FFTW planner flags of an effort. */
+unsigned ft_fft_planner_flags(ft_ns_fft_effort effort);
+
+/* The mirror handle's transforms (fft_mirror.c). */
+void ft_fft_mirror_forward(ft_fft *f, double *field, ft_fft_parity parity);
+void ft_fft_mirror_backward(ft_fft *f, double *field, ft_fft_parity parity);
 
 #ifdef FT_HAVE_MPI
 
