@@ -19,6 +19,8 @@
 
 #include "cfd/fft.h"
 #include "cfd/grid.h"
+#include "cfd_fixtures.h"
+#include "flaptrim/cfd_io.h"
 
 static const double TOL = 1e-13;
 
@@ -217,12 +219,233 @@ static void test_mirror_refuses_odd_ny(void **state)
     }
 }
 
+/* ---- the half-box solver against the full box ------------------------ */
+
+/* A symmetric forward flight with a pitch-rate frame: wings of the
+ * baseline (identical kinematics) in mid-stroke, the body an ellipsoid on
+ * the mirror plane, a sponge, u_∞ along −x, Ω along y: every term of the
+ * solver. Full box: the CG at y = Ly/2, both wings; half box: the CG on
+ * y = 0, the right wing only. */
+enum { RIGHT = 0, LEFT = 1, BODY = 2 };
+typedef struct {
+    ft_ns_solver *s;
+    int id[3]; /* part index; −1 not registered */
+} sym_run;
+
+static void sym_make(sym_run *r, const fixture *fx, int n, int half, ft_ns_scheme scheme)
+{
+    const double box = 3.6, dx = box / n; /* wings clear of the faces */
+    ft_ns_options o;
+    ft_ns_options_default(&o);
+    for (int k = 0; k < 3; k++) {
+        o.n[k] = n;
+        o.length[k] = box;
+        o.sponge_thickness[k] = 0.3;
+    }
+    o.nu = 0.02;
+    o.c_eta = 1e-2;
+    o.c_sponge = 0.05;
+    o.cfl = 0.2;
+    o.dt_max = 0.01;
+    o.scheme = scheme;
+    o.impose_mean_flow = 1;
+    o.mean_flow[0] = -0.3;
+    o.frame_rotation[1] = 0.2;
+    o.mirror_y = half;
+    ft_error err;
+    if (ft_ns_create(&o, &r->s, &err) != FT_OK)
+        fail_msg("create: %s", err.message);
+    const double origin[3] = {1.8, half ? 0.0 : 1.8, 1.8};
+    r->id[LEFT] = -1;
+    for (int side = 0; side < (half ? 1 : 2); side++) {
+        ft_cfd_wing w = cfd_wing_desc(fx, (ft_wing_side)side, dx);
+        memcpy(w.origin, origin, sizeof w.origin);
+        ft_cfd_wing_default_mask(dx, &w.thickness, &w.smoothing); /* clear of y = 0 */
+        if (ft_cfd_add_wing(r->s, &w, &r->id[side], &err) != FT_OK)
+            fail_msg("wing: %s", err.message);
+    }
+    ft_ns_ellipsoid e;
+    memset(&e, 0, sizeof e);
+    memcpy(e.center, origin, sizeof e.center);
+    /* semi-axes > h: χ = 1 at the centre, whose point is on the plane (for
+     * a < h the first-order distance there depends on the direction of a
+     * round-off offset, and so would the full box's mask) */
+    e.semi_axes[0] = 0.4;
+    e.semi_axes[1] = e.semi_axes[2] = 0.2;
+    e.smoothing = dx;
+    if (ft_ns_add_ellipsoid(r->s, &e, &r->id[BODY], &err) != FT_OK ||
+        ft_ns_set_moment_point(r->s, r->id[BODY], origin, &err) != FT_OK)
+        fail_msg("body: %s", err.message);
+}
+
+/* |a − b| over the six load components, and max(|a|) for the scale. */
+static void loads_differ(const ft_ns_loads *a, const double bF[3], const double bM[3],
+                         double *dF, double *dM, double *sF, double *sM)
+{
+    for (int c = 0; c < 3; c++) {
+        *dF = fmax(*dF, fabs(a->force[c] - bF[c]));
+        *dM = fmax(*dM, fabs(a->moment[c] - bM[c]));
+        *sF = fmax(*sF, fabs(a->force[c]));
+        *sM = fmax(*sM, fabs(a->moment[c]));
+    }
+}
+
+/* max |a − b| / max |a| over the half box's planes of a field of the
+ * ft_ns_get_velocity layout: full-box plane ny/2 + j is half-box plane j
+ * (the full box's mirror plane is its centre). */
+static double field_differ(const ft_ns_grid_info *gf, const ft_ns_grid_info *gh, const double *a,
+                           const double *b)
+{
+    double d = 0.0, scale = 0.0;
+    const int nx = gf->n[0], ny = gf->n[1];
+    for (int k = 0; k < gf->nz_local; k++)
+        for (int j = 0; j < gh->ny_stored; j++)
+            for (int i = 0; i < nx; i++) {
+                double va = a[((size_t)k * ny + (ny / 2 + j) % ny) * nx + i];
+                double vb = b[((size_t)k * gh->ny_stored + j) * nx + i];
+                scale = fmax(scale, fabs(va));
+                d = fmax(d, fabs(va - vb));
+            }
+    return scale > 0.0 ? d / scale : d;
+}
+
+/* The physical fields the model reads on a half box (velocity, vorticity,
+ * the pressure and viscous force densities of the span split) and the
+ * divergence are the full box's on y = 0 .. Ly/2: every backward
+ * transform's parity. Round-off (bound 1e-11, as the loads). */
+static void fields_agree(ft_ns_solver *full, ft_ns_solver *half)
+{
+    ft_ns_grid_info gf, gh;
+    ft_ns_get_grid(full, &gf);
+    ft_ns_get_grid(half, &gh);
+    assert_int_equal(gh.mirror_y, 1);
+    assert_int_equal(gh.ny_stored, gh.n[1] / 2 + 1);
+    const size_t nf = (size_t)gf.n[0] * gf.n[1] * gf.nz_local;
+    double *a[12], *b[12];
+    for (int c = 0; c < 12; c++) {
+        a[c] = calloc(nf, sizeof(double));
+        b[c] = calloc(nf, sizeof(double));
+        assert_true(a[c] && b[c]);
+    }
+    ft_error err;
+    assert_int_equal(ft_ns_get_velocity(full, a, a + 3, &err), FT_OK);
+    assert_int_equal(ft_ns_get_velocity(half, b, b + 3, &err), FT_OK);
+    assert_int_equal(ft_ns_split_density(full, a + 6, a + 9, &err), FT_OK);
+    assert_int_equal(ft_ns_split_density(half, b + 6, b + 9, &err), FT_OK);
+    static const char *name[4] = {"u", "omega", "f_p", "f_v"};
+    for (int c = 0; c < 12; c++) {
+        double d = field_differ(&gf, &gh, a[c], b[c]);
+        print_message("  %s_%c differs by %.2e\n", name[c / 3], "xyz"[c % 3], d);
+        assert_true(d < 1e-11);
+    }
+    double div_f, div_h;
+    assert_int_equal(ft_ns_max_divergence(full, &div_f, &err), FT_OK);
+    assert_int_equal(ft_ns_max_divergence(half, &div_h, &err), FT_OK);
+    print_message("  max |div u| full %.2e, half %.2e\n", div_f, div_h);
+    assert_true(div_h < 1e-10);
+    for (int c = 0; c < 12; c++) {
+        free(a[c]);
+        free(b[c]);
+    }
+}
+
+/* 40 steps on 24³ of each scheme: every step's loads of the right wing
+ * and the body agree with the full box's, the left wing's full-box loads
+ * are the mirror image of the half box's right wing (F_y, M_x, M_z
+ * reversed), and so do the energy and the time step. The two solve the
+ * same discrete equations on the symmetric fields, so they differ by
+ * round-off only, grown through 40 nonlinear steps: measured <= 6e-15 of
+ * the peak load (both schemes); bound 1e-11, which any wrong weight,
+ * parity or sign (>= 1e-4 here) fails. */
+static void test_half_box_matches_full_box(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(fixture_baseline(&fx), 0);
+    for (int sc = 0; sc < 2; sc++) {
+        ft_ns_scheme scheme = sc ? FT_NS_SCHEME_AB2_SPLIT : FT_NS_SCHEME_AB2;
+        sym_run full, half;
+        sym_make(&full, &fx, 24, 0, scheme);
+        sym_make(&half, &fx, 24, 1, scheme);
+        double d[3][2] = {{0}}, sc_[3][2] = {{0}}, de = 0.0, ddt = 0.0;
+        ft_error err;
+        for (int step = 0; step < 40; step++) {
+            if (ft_ns_step(full.s, 0.0, &err) != FT_OK || ft_ns_step(half.s, 0.0, &err) != FT_OK)
+                fail_msg("step %d: %s", step, err.message);
+            ft_ns_loads lf[3], lh[2];
+            for (int p = 0; p < 3; p++)
+                assert_int_equal(ft_ns_part_loads(full.s, full.id[p], &lf[p], &err), FT_OK);
+            assert_int_equal(ft_ns_part_loads(half.s, half.id[RIGHT], &lh[0], &err), FT_OK);
+            assert_int_equal(ft_ns_part_loads(half.s, half.id[BODY], &lh[1], &err), FT_OK);
+            const ft_ns_loads *h[3] = {&lh[0], &lh[0], &lh[1]};
+            for (int p = 0; p < 3; p++) {
+                double F[3], M[3];
+                for (int c = 0; c < 3; c++) {
+                    /* the left wing: the right one's mirror image */
+                    double sf = (p == LEFT && c == 1) ? -1.0 : 1.0, sm = (p == LEFT) ? -sf : 1.0;
+                    F[c] = sf * h[p]->force[c];
+                    M[c] = sm * h[p]->moment[c];
+                }
+                loads_differ(&lf[p], F, M, &d[p][0], &d[p][1], &sc_[p][0], &sc_[p][1]);
+            }
+            de = fmax(de, fabs(ft_ns_energy(full.s) - ft_ns_energy(half.s)) / ft_ns_energy(full.s));
+            ft_ns_stats a, b;
+            ft_ns_get_stats(full.s, &a);
+            ft_ns_get_stats(half.s, &b);
+            ddt = fmax(ddt, fabs(a.dt - b.dt) / a.dt);
+        }
+        static const char *name[3] = {"right wing", "left wing", "body"};
+        for (int p = 0; p < 3; p++) {
+            print_message("%s %s: F differs by %.2e of %.3g, M by %.2e of %.3g\n",
+                          ft_ns_scheme_name(scheme), name[p], d[p][0], sc_[p][0], d[p][1],
+                          sc_[p][1]);
+            assert_true(sc_[p][0] > 0.0 && sc_[p][1] > 0.0);
+            assert_true(d[p][0] < 1e-11 * sc_[p][0]);
+            assert_true(d[p][1] < 1e-11 * sc_[p][1]);
+        }
+        print_message("  energy differs by %.2e, dt by %.2e (relative)\n", de, ddt);
+        assert_true(de < 1e-11);
+        assert_true(ddt < 1e-11);
+        fields_agree(full.s, half.s);
+        ft_ns_destroy(&full.s);
+        ft_ns_destroy(&half.s);
+    }
+}
+
+/* The half box's option checks: odd ny, a turn (Ω_z), a side stream. */
+static void test_half_box_refuses_asymmetric_options(void **state)
+{
+    (void)state;
+    ft_ns_options o;
+    ft_error err;
+    for (int c = 0; c < 4; c++) {
+        ft_ns_options_default(&o);
+        o.mirror_y = 1;
+        o.impose_mean_flow = 1;
+        if (c == 0)
+            o.n[1] = 30;
+        assert_int_equal(ft_ns_options_check(&o, &err), FT_OK);
+        if (c == 1)
+            o.n[1] = 31;
+        if (c == 2)
+            o.frame_rotation[2] = 0.1;
+        if (c == 3)
+            o.mean_flow[1] = 0.1;
+        if (c > 0) {
+            assert_int_equal(ft_ns_options_check(&o, &err), FT_EINVAL);
+            print_message("refused: %s\n", err.message);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_transforms_match_full_box),
         cmocka_unit_test(test_derivative_matches_full_box),
         cmocka_unit_test(test_mirror_refuses_odd_ny),
+        cmocka_unit_test(test_half_box_matches_full_box),
+        cmocka_unit_test(test_half_box_refuses_asymmetric_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -173,6 +173,18 @@ typedef struct ft_ns_options {
      * that calls the solver does). ft_ns_destroy is then collective and
      * must come before MPI_Finalize. */
     const ft_ns_comm *comm;
+    /* 1: the half box of a flow mirror-symmetric about the plane y = 0
+     * (and so about y = Ly/2 of the periodic box): u_x, u_z, p even in y,
+     * u_y odd. Only the planes y = 0 .. Ly/2 (ny/2 + 1 of them) are
+     * stored and transformed (DCT-I / DST-I in y), at about half the
+     * cost; the parts are mirrored with the flow. A part whose box
+     * reaches y = 0 is its own mirror image (a body on the plane): its
+     * loads are those of the whole part; a part clear of the plane is one
+     * of a mirror pair, its loads its own (its image's: F_y, M_x, M_z
+     * reversed). Needs ny even >= 4, no communicator, frame_rotation
+     * along y only and no mean flow along y (the y component of
+     * mean_flow_fn is ignored). Default 0: the full box. */
+    int mirror_y;
 } ft_ns_options;
 
 /* Defaults as documented above; n = 32 and length = 2π per axis,
@@ -356,6 +368,9 @@ typedef struct ft_ns_grid_info {
     double dx[3];
     int z0, nz_local;
     int ranks, rank;
+    int mirror_y;   /* half box: arrays hold the planes y = 0 .. Ly/2 only,
+                       ny_stored = n[1]/2 + 1 of them (n[1] is the full box's) */
+    int ny_stored;  /* y-planes in the arrays of ft_ns_get_velocity       */
 } ft_ns_grid_info;
 
 /* Fill *g for this solver. */
@@ -396,8 +411,9 @@ double ft_ns_dissipation(const ft_ns_solver *s);
 ft_status ft_ns_max_divergence(ft_ns_solver *s, double *div_max, ft_error *err);
 
 /* Copy the velocity (component c of point (i, j, k) at
- * u[c][(k n[1] + j) n[0] + i], local z-planes) into caller arrays of
- * n[0] n[1] nz_local doubles each; vort (may be NULL) likewise gets the
+ * u[c][(k ny + j) n[0] + i], local z-planes, ny = n[1], or ny_stored on a
+ * half box: ft_ns_grid_info) into caller arrays of n[0] ny nz_local
+ * doubles each; vort (may be NULL) likewise gets the
  * vorticity. Uses work arrays. Collective. */
 ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const vort[3],
                              ft_error *err);

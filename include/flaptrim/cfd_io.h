@@ -75,7 +75,8 @@ typedef struct ft_ns_fields {
  * 9 for Q), but the run's future is not changed: the next step recomputes
  * everything it reads, and the load history entry recorded at the current
  * time is the one the next step records anyway. Collective. FT_EDIVERGE for
- * a non-finite state, or a provider's failure. */
+ * a non-finite state, or a provider's failure; FT_EINVAL on a half box
+ * (mirror_y: field output is the full box's only). */
 ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_error *err);
 
 /* Pressure and viscous loads (docs/theory.md §9, "Pressure and viscous

@@ -8,7 +8,7 @@
 #include "cfd/solver.h"
 
 /* Σ_k w_k |k|^(2 power) |û_k|² over the half spectrum, w the Hermitian
- * weight (grid.h): with û = FFT(u)/N, Parseval gives ⟨|u|²⟩ = Σ_k |û_k|². */
+ * weight (grid.h), times the mirror weight on a half box: with û = FFT(u)/N, Parseval gives ⟨|u|²⟩ = Σ_k |û_k|². */
 static double spectral_sum(const ft_ns_solver *s, int power)
 {
     const ft_fft_layout *L = s->layout;
@@ -25,7 +25,7 @@ static double spectral_sum(const ft_ns_solver *s, int power)
                 double a2 = 0.0;
                 for (int c = 0; c < 3; c++)
                     a2 += s->uhat[c][m] * s->uhat[c][m] + s->uhat[c][m + 1] * s->uhat[c][m + 1];
-                double w = ft_ns_hermitian_weight(i, L->n[0]);
+                double w = ft_ns_hermitian_weight(i, L->n[0]) * ft_ns_mirror_weight(g, jy);
                 if (power == 1)
                     w *= kyz2 + g->k[0][i] * g->k[0][i];
                 sum += w * a2;
@@ -60,7 +60,7 @@ ft_status ft_ns_max_divergence(ft_ns_solver *s, double *div_max, ft_error *err)
     (void)err;
     s->work_ready = 0;
     ft_ns_divergence_hat(s, s->uhat, s->work1[0]);
-    ft_fft_backward(s->fft, s->work1[0]);
+    ft_fft_backward_parity(s->fft, s->work1[0], FT_FFT_EVEN); /* ∇·u: a scalar */
     *div_max = max_abs(s, s->work1[0]);
     return FT_OK;
 }
@@ -87,10 +87,10 @@ ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const 
     if (vort)
         ft_ns_curl_hat(s, s->uhat, s->work2, NULL);
     for (int c = 0; c < 3; c++) {
-        ft_fft_backward(s->fft, s->work1[c]);
+        ft_fft_backward_parity(s->fft, s->work1[c], ft_ns_polar(c));
         copy_out(s, s->work1[c], u[c]);
         if (vort) {
-            ft_fft_backward(s->fft, s->work2[c]);
+            ft_fft_backward_parity(s->fft, s->work2[c], ft_ns_axial(c));
             copy_out(s, s->work2[c], vort[c]);
         }
     }

@@ -150,6 +150,9 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
     if (!s || !out)
         return ft_error_set(err, FT_EINVAL, "cfd: compute_fields needs a solver and outputs");
     const ft_fft_layout *L = s->layout;
+    if (L->mirror)
+        return ft_error_set(err, FT_EINVAL, "cfd: field output needs the full box, not the half "
+                                            "box of mirror_y (symmetry = none)");
     const size_t bytes = L->field_doubles * sizeof(double);
     ft_status st = FT_OK;
     s->work_ready = 0;
@@ -356,6 +359,9 @@ ft_status ft_cfd_fields_open(ft_ns_solver *s, const char *dir, unsigned first_in
 {
     *out = NULL;
     const ft_fft_layout *L = s->layout;
+    if (L->mirror)
+        return ft_error_set(err, FT_EINVAL, "cfd: field output needs the full box, not the half "
+                                            "box of mirror_y (symmetry = none)");
     ft_cfd_fields_out *o = calloc(1, sizeof *o);
     ft_status st = o ? FT_OK : ft_error_set(err, FT_ENOMEM, "cfd: out of memory for fields");
     if (st == FT_OK) {

@@ -19,18 +19,21 @@ enum {
     ACC_COUNT = 16
 };
 
-/* Sums of one z-plane kb of the part's box into a[ACC_COUNT]. */
+/* Sums of one z-plane kb of the part's box into out[ACC_COUNT], moments
+ * about x0; rows weighted by the mirror weight (grid.h) when `mirror`. */
 static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *const u[3],
-                            int want_loads, double pen_dt, int kb, double a[ACC_COUNT])
+                            int want_loads, double pen_dt, int kb, const double x0[3],
+                            int mirror, double out[ACC_COUNT])
 {
     const ft_fft_layout *L = s->layout;
     const double inv_eta = 1.0 / s->opt.c_eta;
     const double rate = pen_dt * inv_eta, inv_dt = pen_dt > 0.0 ? 1.0 / pen_dt : 0.0;
-    const double *dx = s->grid.dx, *x0 = p->moment_point;
+    const double *dx = s->grid.dx;
     const int cx = p->box.count[0], cy = p->box.count[1];
     const int *lo = p->box.lo;
-    memset(a, 0, ACC_COUNT * sizeof *a);
+    memset(out, 0, ACC_COUNT * sizeof *out);
     for (int jb = 0; jb < cy; jb++) {
+        double a[ACC_COUNT] = {0};
         size_t brow = ((size_t)kb * cy + jb) * cx;
         size_t grow = ((size_t)(lo[2] + kb - L->z0) * L->n[1] + (lo[1] + jb)) * L->px + lo[0];
         const double y = (lo[1] + jb) * dx[1], z = (lo[2] + kb) * dx[2];
@@ -65,6 +68,9 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *
             a[ACC_M + 1] += r[2] * f[0] - r[0] * f[2];
             a[ACC_M + 2] += r[0] * f[1] - r[1] * f[0];
         }
+        const double w = mirror ? ft_ns_mirror_weight(&s->grid, lo[1] + jb) : 1.0;
+        for (int i = 0; i < ACC_COUNT; i++)
+            out[i] += w * a[i];
     }
 }
 
@@ -77,12 +83,18 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *co
                           int want_loads, double pen_dt, double acc[ACC_COUNT])
 {
     const int cz = p->box.count[2];
+    /* a part on the mirror plane: moments about x0's foot on the plane
+     * (mirror_whole moves them to x0) */
+    const int mirror = s->layout->mirror && p->on_mirror == 1;
+    const double x0[3] = {p->moment_point[0], mirror ? 0.0 : p->moment_point[1],
+                          p->moment_point[2]};
     double total[ACC_COUNT] = {0};
     double *part = malloc((size_t)(cz > 0 ? cz : 1) * ACC_COUNT * sizeof *part);
     if (part) {
         FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
         for (int kb = 0; kb < cz; kb++)
-            plane_integrals(s, p, u, want_loads, pen_dt, kb, part + (size_t)kb * ACC_COUNT);
+            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror,
+                            part + (size_t)kb * ACC_COUNT);
         for (int kb = 0; kb < cz; kb++)
             for (int i = 0; i < ACC_COUNT; i++)
                 total[i] += part[(size_t)kb * ACC_COUNT + i];
@@ -90,13 +102,28 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *co
     } else {
         double a[ACC_COUNT];
         for (int kb = 0; kb < cz; kb++) {
-            plane_integrals(s, p, u, want_loads, pen_dt, kb, a);
+            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror, a);
             for (int i = 0; i < ACC_COUNT; i++)
                 total[i] += a[i];
         }
     }
     for (int i = 0; i < ACC_COUNT; i++)
         acc[i] = total[i] * s->grid.dV;
+}
+
+/* A part on the mirror plane of a half box is its own mirror image: with
+ * the planes 0 < y < Ly/2 weighted twice (box_integrals), the integrals of
+ * the components even in y are the whole part's, and the odd ones
+ * (F_y, P_y, ∫χy; M_x, M_z about a point on the plane, A_x, A_z about the
+ * origin, which is on it) vanish. The moment about x0 is then
+ *   M = M' − (0, x0_y, 0) × F,  M' = (0, M'_y, 0) about x0's foot. */
+static void mirror_whole(const ft_ns_part *p, double acc[ACC_COUNT])
+{
+    acc[ACC_F + 1] = acc[ACC_FIRST + 1] = acc[ACC_MOMENTUM + 1] = 0.0;
+    acc[ACC_M + 0] = acc[ACC_M + 2] = acc[ACC_ANGULAR + 0] = acc[ACC_ANGULAR + 2] = 0.0;
+    const double y0 = p->moment_point[1];
+    acc[ACC_M + 0] = -y0 * acc[ACC_F + 2];
+    acc[ACC_M + 2] = y0 * acc[ACC_F + 0];
 }
 
 /* Push (t, P, A) into the history, replacing the
@@ -148,6 +175,8 @@ void ft_ns_forces_compute(ft_ns_solver *s, double t, double *const u[3], int wan
         if (!p->empty)
             box_integrals(s, p, u, want_loads, pen_dt, acc);
         ft_fft_sum(s->fft, acc, ACC_COUNT);
+        if (s->layout->mirror && p->on_mirror == 1)
+            mirror_whole(p, acc);
         record(p, t, acc);
         if (!want_loads)
             continue;

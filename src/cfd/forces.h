@@ -16,6 +16,11 @@
  * first order (P0 − P1)/h1 with two points, 0 with one.
  * Integrals are sums over the part's box times the cell volume (spectrally
  * accurate for the smooth, periodic integrands).
+ * Half box (mirror_y): a part clear of the plane y = 0 is summed as it is
+ * (its mirror image, not stored, has the mirrored loads); a part on the
+ * plane (χ > 0 on y = 0, parts.c) is its own image, and its sums weight
+ * the planes 0 < y < Ly/2 twice (the trapezoidal rule of the mirrored
+ * integrand), which gives the whole part (forces.c, mirror_whole).
  */
 #ifndef FT_CFD_FORCES_H
 #define FT_CFD_FORCES_H

@@ -56,6 +56,13 @@ void ft_ns_grid_free(ft_ns_grid *g)
     }
 }
 
+void ft_ns_grid_mirror_y(ft_ns_grid *g)
+{
+    g->mirror_y = 1;
+    g->nk[1] = g->n[1] / 2 + 1;
+    g->decay_dt = -1.0;
+}
+
 void ft_ns_grid_set_decay(ft_ns_grid *g, double dt)
 {
     if (dt == g->decay_dt)

@@ -32,11 +32,16 @@ typedef struct {
     double *decay[3];        /* exp(−ν k_a² Δt) for Δt = decay_dt           */
     double decay_dt, nu;
     double *sponge[3];       /* sponge profile along physical index m      */
+    int mirror_y;            /* half box (fft.h): nk[1] = ny/2 + 1         */
 } ft_ns_grid;
 
 ft_status ft_ns_grid_init(ft_ns_grid *g, const int n[3], const double length[3], double nu,
                           ft_error *err);
 void ft_ns_grid_free(ft_ns_grid *g);
+
+/* Make g the half box's (fft.h): the y tables keep k_y >= 0 only,
+ * j = 0 .. ny/2 (the same values: the first ny/2 + 1 of the full box's). */
+void ft_ns_grid_mirror_y(ft_ns_grid *g);
 
 /* Recompute the integrating-factor tables for Δt (cheap: n_x/2 + n_y + n_z
  * exponentials); no work when Δt equals the last one. */
@@ -64,6 +69,14 @@ static inline size_t ft_ns_fourier_row(const ft_fft_layout *L, int p, int q, int
 static inline double ft_ns_hermitian_weight(int i, int nx)
 {
     return (i == 0 || 2 * i == nx) ? 1.0 : 2.0;
+}
+
+/* Weight of y index j in sums over the spectrum or the physical planes of
+ * a half box: 0 < j < ny/2 stands for itself and its mirror image
+ * (−k_y, or the plane −y); 1 on a full box. */
+static inline double ft_ns_mirror_weight(const ft_ns_grid *g, int j)
+{
+    return (g->mirror_y && j > 0 && 2 * j < g->n[1]) ? 2.0 : 1.0;
 }
 
 #endif

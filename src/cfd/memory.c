@@ -19,7 +19,9 @@ size_t ft_ns_field_bytes(const ft_ns_options *opt)
 {
     /* AB2_SPLIT keeps the penalization increment in three more fields. */
     size_t fields = FIELDS + (opt->scheme == FT_NS_SCHEME_AB2_SPLIT ? 3 : 0);
-    return fields * ft_fft_field_doubles(opt->n, opt->comm) * sizeof(double);
+    size_t doubles = opt->mirror_y ? ft_fft_field_doubles_mirror(opt->n)
+                                   : ft_fft_field_doubles(opt->n, opt->comm);
+    return fields * doubles * sizeof(double);
 }
 
 ft_status ft_ns_memory_estimate(const ft_ns_options *opt, size_t *bytes, ft_error *err)

@@ -80,6 +80,7 @@ static ft_status add_part_here(ft_ns_solver *s, const ft_ns_part_type *type, voi
     for (int a = 0; a < 3; a++)
         p->moment_point[a] = 0.5 * (lo[a] + hi[a]);
     p->empty = 1;
+    p->on_mirror = -1;
     s->bytes += bytes;
     s->nparts++;
     return FT_OK;
@@ -199,6 +200,30 @@ static ft_status part_fill(ft_ns_solver *s, ft_ns_part *p, double t, ft_error *e
     return first;
 }
 
+/* Half box: whether χ > 0 somewhere on the plane y = 0 (the part is then
+ * its own mirror image, forces.h); fixed at the first fill, since loads
+ * that changed meaning during a run would be wrong: a part that moves
+ * onto or off the plane is an error. */
+static ft_status mirror_status(const ft_ns_solver *s, ft_ns_part *p, double t, ft_error *err)
+{
+    int on = 0;
+    if (!p->empty && p->box.lo[1] == 0) {
+        const int cx = p->box.count[0], cy = p->box.count[1];
+        for (int kb = 0; kb < p->box.count[2] && !on; kb++)
+            for (int ib = 0; ib < cx && !on; ib++)
+                on = p->chi[(size_t)kb * cy * cx + ib] > 0.0;
+    }
+    if (p->on_mirror < 0)
+        p->on_mirror = on;
+    else if (on != p->on_mirror)
+        return ft_error_set(err, FT_ERANGE,
+                            "cfd: part '%s' %s the mirror plane y = 0 at t = %g; on the half box "
+                            "a part must stay on it (a body) or clear of it (a wing) for the "
+                            "whole run",
+                            part_name(p), on ? "reaches" : "leaves", t);
+    return FT_OK;
+}
+
 ft_status ft_ns_parts_update(ft_ns_solver *s, double t, ft_error *err)
 {
     double t0 = ft_fft_wtime();
@@ -210,6 +235,8 @@ ft_status ft_ns_parts_update(ft_ns_solver *s, double t, ft_error *err)
         if ((st = part_box(s, p, t, err)) != FT_OK)
             break;
         if (!p->empty && (st = part_fill(s, p, t, err)) != FT_OK)
+            break;
+        if (s->layout->mirror && (st = mirror_status(s, p, t, err)) != FT_OK)
             break;
         p->filled = 1;
     }

@@ -179,8 +179,8 @@ ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_
         velocity_and_vorticity_hat(s, src);
     s->work_ready = 0;
     for (int c = 0; c < 3; c++) {
-        ft_fft_backward(s->fft, s->work1[c]);
-        ft_fft_backward(s->fft, s->work2[c]);
+        ft_fft_backward_parity(s->fft, s->work1[c], ft_ns_polar(c)); /* u */
+        ft_fft_backward_parity(s->fft, s->work2[c], ft_ns_axial(c)); /* ω */
     }
     return ft_ns_parts_update(s, t, err);
 }
@@ -200,11 +200,11 @@ ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double p
                             "finite (NaN or Inf)",
                             t, s->steps);
     for (int c = 0; c < 3; c++) {
-        ft_fft_forward(s->fft, s->work2[c]);
+        ft_fft_forward_parity(s->fft, s->work2[c], ft_ns_polar(c)); /* u × ω + penalty */
         if (s->sponge_on)
-            ft_fft_forward(s->fft, s->work1[c]);
+            ft_fft_forward_parity(s->fft, s->work1[c], ft_ns_axial(c)); /* −(χ_sp/C_sp) ω */
         if (pen_dt > 0.0 && s->nparts > 0)
-            ft_fft_forward(s->fft, s->pen[c]);
+            ft_fft_forward_parity(s->fft, s->pen[c], ft_ns_polar(c)); /* δ */
     }
     return FT_OK;
 }

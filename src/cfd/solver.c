@@ -116,6 +116,25 @@ ft_status ft_ns_options_check(const ft_ns_options *o, ft_error *err)
         return ft_error_set(err, FT_ERANGE, "cfd: threads = %d must be in [1, 1024]", o->threads);
     if (o->fft_effort < FT_NS_FFT_ESTIMATE || o->fft_effort > FT_NS_FFT_PATIENT)
         return ft_error_set(err, FT_EINVAL, "cfd: unknown fft_effort %d", (int)o->fft_effort);
+    if (o->mirror_y != 0 && o->mirror_y != 1)
+        return ft_error_set(err, FT_EINVAL, "cfd: mirror_y = %d must be 0 or 1", o->mirror_y);
+    if (o->mirror_y) {
+        /* what keeps a flow mirror-symmetric about y = 0 (cfd.h) */
+        if (o->comm)
+            return ft_error_set(err, FT_EINVAL, "cfd: the half box (mirror_y) is serial only");
+        if (o->n[1] < 4 || o->n[1] % 2 != 0)
+            return ft_error_set(err, FT_EINVAL,
+                                "cfd: the half box (mirror_y) needs an even ny >= 4 (got %d)",
+                                o->n[1]);
+        if (o->frame_rotation[0] != 0.0 || o->frame_rotation[2] != 0.0)
+            return ft_error_set(err, FT_EINVAL,
+                                "cfd: the half box (mirror_y) allows frame_rotation about y "
+                                "only (a turn breaks the mirror symmetry)");
+        if (o->impose_mean_flow && o->mean_flow[1] != 0.0)
+            return ft_error_set(err, FT_EINVAL,
+                                "cfd: the half box (mirror_y) needs mean_flow[1] = 0 (a side "
+                                "stream breaks the mirror symmetry)");
+    }
     return ft_fft_check_comm(o->comm, o->threads, err);
 }
 
@@ -127,6 +146,8 @@ void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3])
     double u[3] = {s->opt.mean_flow[0], s->opt.mean_flow[1], s->opt.mean_flow[2]};
     if (s->opt.mean_flow_fn)
         s->opt.mean_flow_fn(s->opt.mean_flow_ctx, t, u);
+    if (s->layout->mirror)
+        u[1] = 0.0; /* u_y is odd: it has no mean */
     for (int c = 0; c < 3; c++) {
         f[c][0] = u[c];
         f[c][1] = 0.0;
@@ -164,12 +185,16 @@ ft_status ft_ns_create(const ft_ns_options *opt, ft_ns_solver **out, ft_error *e
     s->inv_points = 1.0 / ((double)opt->n[0] * opt->n[1] * opt->n[2]);
     s->t = opt->t0;
     s->opt.comm = NULL; /* borrowed for ft_fft_create only */
-    if ((st = ft_fft_create(opt->n, opt->threads, opt->fft_effort, opt->comm, &s->fft, err)) !=
-        FT_OK)
+    st = opt->mirror_y
+             ? ft_fft_create_mirror(opt->n, opt->threads, opt->fft_effort, &s->fft, err)
+             : ft_fft_create(opt->n, opt->threads, opt->fft_effort, opt->comm, &s->fft, err);
+    if (st != FT_OK)
         goto fail;
     s->layout = ft_fft_get_layout(s->fft);
     /* Local allocations: the ranks agree on the outcome below. */
     st = ft_ns_grid_init(&s->grid, opt->n, opt->length, opt->nu, err);
+    if (st == FT_OK && opt->mirror_y)
+        ft_ns_grid_mirror_y(&s->grid);
     if (st == FT_OK)
         s->sponge_on = ft_ns_sponge_init(&s->grid, opt->sponge_thickness);
     for (int c = 0; c < 3 && st == FT_OK; c++) {
@@ -252,7 +277,7 @@ ft_status ft_ns_set_velocity(ft_ns_solver *s, ft_ns_velocity_fn fn, void *ctx, f
     if (!isfinite(sum))
         return ft_error_set(err, FT_EINVAL, "cfd: the initial velocity is not finite");
     for (int c = 0; c < 3; c++) {
-        ft_fft_forward(s->fft, u[c]);
+        ft_fft_forward_parity(s->fft, u[c], ft_ns_polar(c));
         memcpy(s->uhat[c], u[c], L->field_doubles * sizeof(double));
     }
     ft_ns_normalise_truncate_project(s, s->uhat);
@@ -296,6 +321,8 @@ void ft_ns_get_grid(const ft_ns_solver *s, ft_ns_grid_info *g)
     g->nz_local = s->layout->nz_local;
     g->ranks = s->layout->ranks;
     g->rank = s->layout->rank;
+    g->mirror_y = s->layout->mirror;
+    g->ny_stored = s->layout->n[1];
 }
 
 void ft_ns_get_stats(const ft_ns_solver *s, ft_ns_stats *st)

@@ -44,6 +44,8 @@ typedef struct {
     ft_ns_box box;       /* this rank's part of the box (global indices)   */
     int empty;           /* box misses this rank's slab                    */
     int filled;          /* a static part's arrays are valid               */
+    int on_mirror;       /* half box: 1 χ > 0 on y = 0 (its own mirror
+                            image), 0 clear of the plane, −1 not filled yet */
     double moment_point[3];
     /* Last mask evaluations for the unsteady terms (forces.h): times,
      * P = ∫ χ u_s dV and A = ∫ x × χ u_s dV; slot 0 newest. */
@@ -88,6 +90,12 @@ struct ft_ns_solver {
  * removes over Δt at a point with x = χΔt/C_η: 1 − e^{−x} (expm1 keeps it
  * accurate for small x, where it tends to the explicit x). */
 static inline double ft_ns_split_removed(double x) { return -expm1(-x); }
+
+/* Parity in y (half box, fft.h) of component c of a polar vector (u, the
+ * nonlinear term, the penalization, a gradient: y odd) and of an axial
+ * one (ω, the sponge source: x, z odd). */
+static inline ft_fft_parity ft_ns_polar(int c) { return c == 1 ? FT_FFT_ODD : FT_FFT_EVEN; }
+static inline ft_fft_parity ft_ns_axial(int c) { return c == 1 ? FT_FFT_EVEN : FT_FFT_ODD; }
 
 /* Impose û(k = 0) = u_∞(t) on field f when the options ask for it. */
 void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3]);

@@ -21,7 +21,9 @@
 
 #include "cfd/grid.h"
 
-/* Fill g->sponge[a][m] for thickness[a] (0: axis off, profile 0).
+/* Fill g->sponge[a][m] for thickness[a] (0: axis off, profile 0); on a
+ * half box (g->mirror_y) the y profile is that of the planes y = 0 ..
+ * Ly/2 measured from the mirror plane, the faces at ±Ly/2.
  * Returns 1 when any axis has a layer. */
 int ft_ns_sponge_init(ft_ns_grid *g, const double thickness[3]);
 

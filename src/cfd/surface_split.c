@@ -126,13 +126,13 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
     ft_ns_pressure_hat(s, w1[0]);
     for (int a = 0; a < 3; a++) {
         ft_ns_derivative_hat(s, w1[0], a, 1.0, w2[a]);
-        ft_fft_backward(s->fft, w2[a]);
+        ft_fft_backward_parity(s->fft, w2[a], ft_ns_polar(a)); /* ∂_a Π */
         store_rows(L, w2[a], -1.0, 0, pressure[a]);
     }
     /* 2. + ∇(|u|²/2): u on the grid, e = |u|²/2, ê = FFT(e)/N. */
     for (int c = 0; c < 3; c++) {
         memcpy(w1[c], s->uhat[c], bytes);
-        ft_fft_backward(s->fft, w1[c]);
+        ft_fft_backward_parity(s->fft, w1[c], ft_ns_polar(c));
     }
     double *e = w2[0];
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
@@ -144,16 +144,16 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
                 e[row + i] = 0.5 * (u0 * u0 + u1 * u1 + u2 * u2);
             }
         }
-    ft_fft_forward(s->fft, e);
+    ft_fft_forward_parity(s->fft, e, FT_FFT_EVEN); /* |u|²/2 */
     for (int a = 0; a < 3; a++) {
         ft_ns_derivative_hat(s, e, a, s->inv_points, w1[a]);
-        ft_fft_backward(s->fft, w1[a]);
+        ft_fft_backward_parity(s->fft, w1[a], ft_ns_polar(a));
         store_rows(L, w1[a], 1.0, 1, pressure[a]);
     }
     /* 3. f_v = ν ∇²u. */
     for (int c = 0; c < 3; c++) {
         laplacian_hat(s, c, w1[c]);
-        ft_fft_backward(s->fft, w1[c]);
+        ft_fft_backward_parity(s->fft, w1[c], ft_ns_polar(c));
         store_rows(L, w1[c], 1.0, 0, viscous[c]);
     }
     return FT_OK;
