@@ -412,6 +412,54 @@ static void test_half_box_matches_full_box(void **state)
     }
 }
 
+/* A checkpoint records the symmetry: a half-box state resumes on a half
+ * box (the next step's loads then equal those of the run that went on
+ * without stopping, bit for bit) and is refused on the full box, and a
+ * full-box state on the half box, with a message naming both. */
+static void test_checkpoint_records_symmetry(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(fixture_baseline(&fx), 0);
+    char path_half[512], path_full[512];
+    snprintf(path_half, sizeof path_half, "%s/sym_half.ckpt", FT_BINARY_DIR);
+    snprintf(path_full, sizeof path_full, "%s/sym_full.ckpt", FT_BINARY_DIR);
+    sym_run full, half, again;
+    sym_make(&full, &fx, 16, 0, FT_NS_SCHEME_AB2);
+    sym_make(&half, &fx, 16, 1, FT_NS_SCHEME_AB2);
+    ft_error err;
+    for (int step = 0; step < 3; step++)
+        if (ft_ns_step(full.s, 0.0, &err) != FT_OK || ft_ns_step(half.s, 0.0, &err) != FT_OK)
+            fail_msg("step: %s", err.message);
+    assert_int_equal(ft_ns_save_state(half.s, path_half, 7, &err), FT_OK);
+    assert_int_equal(ft_ns_save_state(full.s, path_full, 7, &err), FT_OK);
+    /* the half state on a half box: the run goes on as if never stopped */
+    sym_make(&again, &fx, 16, 1, FT_NS_SCHEME_AB2);
+    if (ft_ns_load_state(again.s, path_half, 7, &err) != FT_OK)
+        fail_msg("load: %s", err.message);
+    assert_int_equal(ft_ns_step(half.s, 0.0, &err), FT_OK);
+    assert_int_equal(ft_ns_step(again.s, 0.0, &err), FT_OK);
+    ft_ns_loads a, b;
+    assert_int_equal(ft_ns_part_loads(half.s, half.id[RIGHT], &a, &err), FT_OK);
+    assert_int_equal(ft_ns_part_loads(again.s, again.id[RIGHT], &b, &err), FT_OK);
+    assert_memory_equal(a.force, b.force, sizeof a.force);
+    ft_ns_destroy(&again.s);
+    /* across: refused, naming the box kinds */
+    const char *paths[2] = {path_half, path_full};
+    for (int k = 0; k < 2; k++) {
+        sym_make(&again, &fx, 16, k, FT_NS_SCHEME_AB2); /* the other kind */
+        assert_int_equal(ft_ns_load_state(again.s, paths[k], 7, &err), FT_EINVAL);
+        print_message("refused: %s\n", err.message);
+        assert_non_null(strstr(err.message, "half box"));
+        assert_non_null(strstr(err.message, "full box"));
+        ft_ns_destroy(&again.s);
+    }
+    ft_ns_destroy(&full.s);
+    ft_ns_destroy(&half.s);
+    remove(path_half);
+    remove(path_full);
+}
+
 /* The half box's option checks: odd ny, a turn (Ω_z), a side stream. */
 static void test_half_box_refuses_asymmetric_options(void **state)
 {
@@ -446,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_mirror_refuses_odd_ny),
         cmocka_unit_test(test_half_box_matches_full_box),
         cmocka_unit_test(test_half_box_refuses_asymmetric_options),
+        cmocka_unit_test(test_checkpoint_records_symmetry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

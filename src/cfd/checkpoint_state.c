@@ -56,6 +56,20 @@ static void unpack_loads(const double *v, ft_ns_loads *l)
     l->unsteady_order = (int)v[n++];
 }
 
+/* Whether r's state is of a half box (ns_mirror_y; absent: written before
+ * the half box existed, a full box). */
+static ft_status read_mirror(const ft_ckpt_reader *r, int64_t *mirror, ft_error *err)
+{
+    *mirror = 0;
+    return ft_ckpt_has(r, "ns_mirror_y") ? ft_ckpt_get_int64(r, "ns_mirror_y", mirror, err)
+                                          : FT_OK;
+}
+
+static const char *box_kind(int64_t mirror)
+{
+    return mirror ? "the half box of a mirror-symmetric case (symmetry)" : "the full box";
+}
+
 /* FNV-1a of the parts' provider names in order ("ellipsoid\nwing\n..."). */
 static int64_t part_names_hash(const ft_ns_solver *s)
 {
@@ -162,6 +176,7 @@ ft_status ft_ns_state_write(ft_ns_solver *s, ft_ckpt_writer *w, ft_error *err)
         ft_ckpt_put_int64(w, "ns_nx", g->n[0], err);
         ft_ckpt_put_int64(w, "ns_ny", g->n[1], err);
         ft_ckpt_put_int64(w, "ns_nz", g->n[2], err);
+        ft_ckpt_put_int64(w, "ns_mirror_y", s->layout->mirror, err);
         size_t three = 3;
         ft_ckpt_put_array(w, "ns_length", 1, &three, g->length, err);
         ft_ckpt_put_double(w, "ns_nu", s->opt.nu, err);
@@ -235,6 +250,14 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             "%d x %d x %d",
                             ft_ckpt_reader_path(r), (long long)n[0], (long long)n[1],
                             (long long)n[2], g->n[0], g->n[1], g->n[2]);
+    int64_t mirror = 0;
+    if ((st = read_mirror(r, &mirror, err)) != FT_OK)
+        return st;
+    if (mirror != s->layout->mirror)
+        return ft_error_set(err, FT_EINVAL,
+                            "%s: the checkpoint holds the flow of %s, this run solves on %s: "
+                            "resume with the symmetry it was written with",
+                            ft_ckpt_reader_path(r), box_kind(mirror), box_kind(s->layout->mirror));
     size_t three = 3;
     if ((st = ft_ckpt_get_array(r, "ns_length", 1, &three, v->length, err)) != FT_OK ||
         (st = ft_ckpt_get_double(r, "ns_nu", &v->nu, err)) != FT_OK ||
@@ -394,6 +417,9 @@ static ft_status same_grid(const ft_ns_solver *s, const ft_ckpt_reader *r, int *
         st = ft_ckpt_get_array(r, "ns_length", 1, &three, length, err);
     if (st == FT_OK)
         st = ft_ckpt_get_double(r, "ns_t", t, err);
+    int64_t mirror = 0;
+    if (st == FT_OK)
+        st = read_mirror(r, &mirror, err);
     if (st != FT_OK)
         return st;
     const ft_ns_grid *g = &s->grid;
@@ -401,6 +427,13 @@ static ft_status same_grid(const ft_ns_solver *s, const ft_ckpt_reader *r, int *
     for (int a = 0; a < 3; a++)
         if (n[a] != g->n[a] || length[a] != g->length[a])
             *same = 0;
+    if (*same && mirror != s->layout->mirror) {
+        *same = 0;
+        if (why && why_len)
+            snprintf(why, why_len, "%s holds the flow of %s, this run solves on %s",
+                     ft_ckpt_reader_path(r), box_kind(mirror), box_kind(s->layout->mirror));
+        return FT_OK;
+    }
     if (!*same && why && why_len)
         snprintf(why, why_len, "%s is of a %lld x %lld x %lld grid in a %.6g x %.6g x %.6g box, "
                  "this run %d x %d x %d in %.6g x %.6g x %.6g",
