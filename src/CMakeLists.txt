@@ -13,7 +13,7 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
 set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
-  cfd/surface_split.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+  cfd/surface_split.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
   validate/wing.c validate/flap.c validate/hover.c validate/insect.c)
 

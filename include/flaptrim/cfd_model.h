@@ -52,6 +52,23 @@ typedef enum {
 /* "cold", "warm", "resumed". */
 const char *ft_cfd_start_name(ft_cfd_start s);
 
+/* Mirror symmetry about the body x–z plane (ft_cfd_options.symmetry,
+ * docs/theory.md §9, "The half box"). AUTO solves a mirror-symmetric
+ * evaluation (no turn rates p, r, no sideslip, the two wings' kinematics
+ * identical, the body on the plane, the CG on the box's centre plane, an
+ * even ny, the right wing clear of the plane, one process, no field
+ * output) on the half box y >= 0 with the right wing and half the body,
+ * the left wing's loads by reflection (F_y, M_x, M_z reversed), at about
+ * half the cost; anything else on the full box. NONE: always the full box. */
+typedef enum {
+    FT_CFD_SYMMETRY_AUTO = 0,
+    FT_CFD_SYMMETRY_NONE,
+    FT_CFD_SYMMETRY_COUNT
+} ft_cfd_symmetry;
+
+/* "auto", "none" (NULL for anything else). */
+const char *ft_cfd_symmetry_name(ft_cfd_symmetry s);
+
 typedef void (*ft_cfd_progress_fn)(void *ctx, const ft_cfd_progress_info *p);
 
 typedef struct {
@@ -70,6 +87,7 @@ typedef struct {
     double c_eta;          /* penalization constant [1/f] (default 2e-3)        */
     double cfl;            /* (default 0.2)                                     */
     ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
+    ft_cfd_symmetry symmetry; /* half box when symmetric (default AUTO)         */
     double thickness;      /* wing thickness [R]; 0: 1 grid spacing             */
     double smoothing;      /* mask edge half-width [R]; 0: half a grid spacing  */
     double sponge;         /* sponge layer thickness [R] (default 0.3)          */
@@ -203,6 +221,7 @@ typedef struct {
      * per axis and face (low, high) [R] and its least value, and the
      * distance to the periodic images per axis [R] */
     double origin[3], clearance[3][2], min_clearance, image_gap[3];
+    int half_box;              /* solved on the half box (symmetry)       */
     ft_ns_grid_info grid;
     ft_ns_stats stats;
 } ft_cfd_run;

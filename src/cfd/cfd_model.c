@@ -17,6 +17,7 @@
 #include "model/aero_private.h"
 #include "cfd/fields_output.h"
 #include "cfd/model_checkpoint.h"
+#include "cfd/symmetry.h"
 
 enum { PART_RIGHT = 0, PART_LEFT = 1, PART_BODY = 2, NPARTS = 3 };
 enum { SPAN_PHASES = 8, SPAN_BINS = 20 };
@@ -29,6 +30,7 @@ typedef struct {
     ft_cfd_options opt;  /* this evaluation's: the automatic box filled in  */
     ft_cfd_run run;
     long cap; /* steps the run arrays hold */
+    int half_box; /* this evaluation's: the half box (cfd/symmetry.h) */
 } cfd_state;
 
 void ft_cfd_options_default(ft_cfd_options *o)
@@ -47,6 +49,7 @@ void ft_cfd_options_default(ft_cfd_options *o)
     o->warm_min_cycles = 2;
     o->periodic_tol = 0.01;
     o->body = 1;
+    o->symmetry = FT_CFD_SYMMETRY_AUTO;
     o->threads = 1;
     o->n_inflow_planes = 1;
     o->inflow_planes[0] = 0.5;
@@ -141,21 +144,24 @@ static void solver_options(const cfd_state *q, const ft_aero_input *in, ft_ns_op
     so->comm = o->comm;
     so->fft_effort = o->fft_effort;
     so->dt_max = 0.01;
+    so->mirror_y = q->half_box;
 }
 
+/* The CG in the solver's box: the half box's mirror plane is y = 0. */
 static void origin_of(const cfd_state *q, double origin[3])
 {
     for (int k = 0; k < 3; k++)
         origin[k] = q->opt.origin[k] >= 0.0 ? q->opt.origin[k] : 0.5 * q->opt.box[k];
+    if (q->half_box)
+        origin[1] = 0.0;
 }
 
-static ft_status add_parts(const cfd_state *q, const ft_aero_input *in, ft_ns_solver *s,
-                           ft_error *err)
+/* The right wing's part (w.side selects the wing). */
+static void wing_of(const cfd_state *q, const ft_aero_input *in, ft_cfd_wing *wing)
 {
     const ft_vehicle *v = in->vehicle;
-    double R = v->wing.spec.length, dx = fmax(q->opt.box[0] / q->opt.n[0],
-                                              fmax(q->opt.box[1] / q->opt.n[1],
-                                                   q->opt.box[2] / q->opt.n[2]));
+    double dx = fmax(q->opt.box[0] / q->opt.n[0],
+                     fmax(q->opt.box[1] / q->opt.n[1], q->opt.box[2] / q->opt.n[2]));
     double origin[3];
     origin_of(q, origin);
     ft_cfd_wing w;
@@ -168,7 +174,21 @@ static ft_status add_parts(const cfd_state *q, const ft_aero_input *in, ft_ns_so
     ft_cfd_wing_default_mask(dx, &t_auto, &h_auto);
     w.thickness = q->opt.thickness > 0.0 ? q->opt.thickness : t_auto;
     w.smoothing = q->opt.smoothing > 0.0 ? q->opt.smoothing : h_auto;
-    for (int side = 0; side < FT_NWINGS; side++) {
+    w.side = FT_WING_RIGHT;
+    w.motion = in->kinematics->wing[FT_WING_RIGHT];
+    *wing = w;
+}
+
+/* The wings (the right one only on the half box) and the body. */
+static ft_status add_parts(const cfd_state *q, const ft_aero_input *in, ft_ns_solver *s,
+                           ft_error *err)
+{
+    const ft_vehicle *v = in->vehicle;
+    double R = v->wing.spec.length, origin[3];
+    origin_of(q, origin);
+    ft_cfd_wing w;
+    wing_of(q, in, &w);
+    for (int side = 0; side < (q->half_box ? 1 : FT_NWINGS); side++) {
         w.side = (ft_wing_side)side;
         w.motion = in->kinematics->wing[side];
         int id;
@@ -191,6 +211,20 @@ static ft_status add_parts(const cfd_state *q, const ft_aero_input *in, ft_ns_so
     return st;
 }
 
+/* The solver's part of model part p (PART_*): on the half box the left
+ * wing is the right one's mirror image and the body is part 1. */
+static int solver_part(const cfd_state *q, int p)
+{
+    return q->half_box ? (p == PART_BODY ? 1 : 0) : p;
+}
+
+/* Sign of component k of a force (axial: a moment) of the left wing from
+ * the right one's on the half box: mirroring in y reverses F_y, M_x, M_z. */
+static double mirror_sign(const cfd_state *q, int p, int k, int axial)
+{
+    return (q->half_box && p == PART_LEFT && ((k == 1) != axial)) ? -1.0 : 1.0;
+}
+
 /* Store the loads of the step just taken (SI: F rho R^4 f^2, M rho R^5 f^2)
  * and the wings' power P = -M_hinge . omega at the loads' time. */
 static ft_status record_step(cfd_state *q, const ft_aero_input *in, ft_ns_solver *s,
@@ -208,13 +242,14 @@ static ft_status record_step(cfd_state *q, const ft_aero_input *in, ft_ns_solver
     for (int p = 0; p < NPARTS; p++) {
         ft_ns_loads L;
         memset(&L, 0, sizeof L);
-        if (p < nparts && (st = ft_ns_part_loads(s, p, &L, err)) != FT_OK)
+        int id = solver_part(q, p);
+        if (id < nparts && (st = ft_ns_part_loads(s, id, &L, err)) != FT_OK)
             return st;
         if (p == 0)
             r->t[i] = L.t / f;
         for (int k = 0; k < 3; k++) {
-            r->F[p][3 * i + k] = L.force[k] * Fs;
-            r->M[p][3 * i + k] = L.moment[k] * Ms;
+            r->F[p][3 * i + k] = mirror_sign(q, p, k, 0) * L.force[k] * Fs;
+            r->M[p][3 * i + k] = mirror_sign(q, p, k, 1) * L.moment[k] * Ms;
         }
     }
     for (int side = 0; side < FT_NWINGS; side++) {
@@ -259,10 +294,11 @@ static ft_status record_span(cfd_state *q, const ft_aero_input *in, ft_ns_solver
     for (int side = 0; st == FT_OK && side < FT_NWINGS; side++) {
         double *F = &r->span_F[(size_t)(k * 2 + side) * SPAN_BINS * 3];
         double *P = &r->span_P[(size_t)(k * 2 + side) * SPAN_BINS];
-        st = ft_cfd_wing_span_loads(s, side, (const double *const *)u, SPAN_BINS, F, P, err);
+        st = ft_cfd_wing_span_loads(s, solver_part(q, side), (const double *const *)u, SPAN_BINS,
+                                    F, P, err);
         for (int j = 0; st == FT_OK && j < SPAN_BINS; j++) {
             for (int c = 0; c < 3; c++)
-                F[3 * j + c] *= Fs;
+                F[3 * j + c] *= mirror_sign(q, side, c, 0) * Fs;
             P[j] *= Ps;
         }
     }
@@ -270,14 +306,15 @@ static ft_status record_span(cfd_state *q, const ft_aero_input *in, ft_ns_solver
         st = ft_ns_split_density(s, u + 3, u + 6, err);
     ft_ns_split_loads strips[SPAN_BINS];
     for (int side = 0; st == FT_OK && side < FT_NWINGS; side++) {
-        st = ft_cfd_wing_span_split(s, side, (const double *const *)(u + 3),
+        st = ft_cfd_wing_span_split(s, solver_part(q, side), (const double *const *)(u + 3),
                                     (const double *const *)(u + 6), SPAN_BINS, strips, err);
         double *F = &r->split_F[(size_t)(k * 2 + side) * SPAN_BINS * 6];
         double *P = &r->split_P[(size_t)(k * 2 + side) * SPAN_BINS * 2];
         for (int j = 0; st == FT_OK && j < SPAN_BINS; j++) {
             for (int c = 0; c < 3; c++) {
-                F[6 * j + c] = strips[j].force_pressure[c] * Fs;
-                F[6 * j + 3 + c] = strips[j].force_viscous[c] * Fs;
+                const double m = mirror_sign(q, side, c, 0);
+                F[6 * j + c] = m * strips[j].force_pressure[c] * Fs;
+                F[6 * j + 3 + c] = m * strips[j].force_viscous[c] * Fs;
             }
             P[2 * j] = strips[j].power_pressure * Ps;
             P[2 * j + 1] = strips[j].power_viscous * Ps;
@@ -714,6 +751,18 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
         ft_cfd_progress_info pi;
         memset(&pi, 0, sizeof pi);
         pi.notice = line;
+        q->opt.progress(q->opt.progress_ctx, &pi);
+    }
+    /* the half box when the case is mirror-symmetric (cfd/symmetry.h) */
+    ft_cfd_wing right;
+    q->half_box = 0;
+    wing_of(q, in, &right);
+    char why[384];
+    q->half_box = q->run.half_box = ft_cfd_symmetry_half_box(&q->opt, in, &right, why, sizeof why);
+    if (q->opt.progress) {
+        ft_cfd_progress_info pi;
+        memset(&pi, 0, sizeof pi);
+        pi.notice = why;
         q->opt.progress(q->opt.progress_ctx, &pi);
     }
     ft_ns_options so;

@@ -7,6 +7,7 @@
 #include "cfd/mask_step.h"
 #include "cfd/parts.h"
 #include "cfd/solver.h"
+#include "cfd/symmetry.h"
 #include "cfd/wing_strips.h"
 #include "core/linalg.h"
 #include "flaptrim/cfd_insect.h"
@@ -253,4 +254,32 @@ ft_status ft_cfd_wing_span_loads(ft_ns_solver *s, int part, const double *const 
     ft_fft_sum(s->fft, force, 3 * nbins);
     ft_fft_sum(s->fft, power, nbins);
     return FT_OK;
+}
+
+double ft_cfd_wing_mirror_gap(const ft_cfd_wing *right, int phases)
+{
+    enum { STATIONS = 64 };
+    wing_part wp;
+    memset(&wp, 0, sizeof wp);
+    wp.w = *right;
+    wp.w.side = FT_WING_RIGHT;
+    wp.R = right->planform.spec.length;
+    wp.sign = 1.0;
+    const double h = wp.w.smoothing, zmax = 0.5 * wp.w.thickness + h;
+    const double r0 = wp.w.planform.spec.root_offset / wp.R, x0 = wp.w.planform.spec.pitch_axis;
+    double gap = INFINITY;
+    for (int i = 0; i < phases; i++) {
+        ft_wing_state st;
+        wing_state(&wp, wp.w.t0 + (double)i / phases, &st);
+        /* y = hinge_y + a ξ + b r + c ζ, (a, b, c) the body-y row of R_BW */
+        const double a = st.R_bw[1][0], b = st.R_bw[1][1], c = st.R_bw[1][2];
+        for (int k = 0; k <= STATIONS; k++) {
+            double r = (r0 - h) + (1.0 + 2.0 * h - r0) * k / STATIONS;
+            double chord = ft_planform_chord(&wp.w.planform, r * wp.R) / wp.R;
+            double xlo = -(1.0 - x0) * chord - h, xhi = x0 * chord + h;
+            double y = st.hinge[1] / wp.R + b * r + fmin(a * xlo, a * xhi) - fabs(c) * zmax;
+            gap = fmin(gap, y);
+        }
+    }
+    return gap;
 }

@@ -75,6 +75,8 @@ uint64_t ft_cfd_model_hash(const ft_cfd_options *o, const ft_ns_options *so,
     const double bv[] = {v->spec.body.length, v->spec.body.diameter, in->flight->air.density,
                          in->flight->air.kinematic_viscosity};
     h = mix(h, bv, sizeof bv / sizeof *bv);
+    if (so->mirror_y) /* only then: full-box identities stay as they were */
+        h = mix_int(h, 1);
     return mix_int(h, nparts);
 }
 
