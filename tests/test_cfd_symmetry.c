@@ -19,7 +19,9 @@
 
 #include "cfd/fft.h"
 #include "cfd/grid.h"
+#include "cfd/symmetry.h"
 #include "cfd_fixtures.h"
+#include "flaptrim/cfd_domain.h"
 #include "flaptrim/cfd_io.h"
 
 static const double TOL = 1e-13;
@@ -486,6 +488,117 @@ static void test_half_box_refuses_asymmetric_options(void **state)
     }
 }
 
+/* ---- the CFD model ----------------------------------------------------- */
+
+/* The model's choice (cfd/symmetry.h) on the baseline hover and on what
+ * breaks the symmetry, each alone. */
+static void test_auto_falls_back_when_asymmetric(void **state)
+{
+    (void)state;
+    enum { HOVER, NONE, TURN, SIDESLIP, KINEMATICS, BODY_OFF, FIELDS, NEAR_PLANE, CASES };
+    static const char *const expect[CASES] = {"half box", "symmetry = none", "a turn",
+                                              "sideslip", "kinematics differ", "body is off",
+                                              "field output", "within a tenth"};
+    for (int c = 0; c < CASES; c++) {
+        fixture fx;
+        assert_int_equal(fixture_baseline(&fx), 0);
+        ft_cfd_options o = cfd_options(16, 1, 1), res;
+        ft_cfd_clearance cl;
+        ft_error err;
+        ft_flight_state fs;
+        if (c == TURN)
+            fx.c.flight.turn_rate = 0.5;
+        if (c == SIDESLIP)
+            fx.c.flight.speed = 1.0; /* forward flight, then the air from the side */
+        if (c == KINEMATICS)
+            fx.c.kinematics.wing[FT_WING_LEFT].phi_max *= 0.9;
+        if (c == BODY_OFF)
+            fx.vehicle.spec.body.center[1] = 1e-4;
+        if (c == NONE)
+            o.symmetry = FT_CFD_SYMMETRY_NONE;
+        if (c == FIELDS) {
+            o.n_field_phases = 1;
+            snprintf(o.fields_dir, sizeof o.fields_dir, "fields");
+        }
+        if (c == NEAR_PLANE) /* the hinge on the plane: the root's edge crosses it */
+            fx.vehicle.hinge[0][1] = fx.vehicle.hinge[1][1] = 0.0;
+        assert_int_equal(ft_flight_state_eval(&fx.c.flight, 9.81, &fs, &err), FT_OK);
+        if (c == SIDESLIP) { /* a heading off the path: the air from the side */
+            fs.velocity[1] = 0.1;
+        }
+        assert_int_equal(ft_cfd_domain_resolve(&o, &fx.vehicle, &fx.c.kinematics, 1, &res, &cl,
+                                               &err),
+                         FT_OK);
+        ft_cfd_wing w;
+        memset(&w, 0, sizeof w);
+        w.planform = fx.vehicle.wing;
+        w.motion = fx.c.kinematics.wing[FT_WING_RIGHT];
+        w.frequency = fx.c.kinematics.frequency;
+        memcpy(w.hinge_right, fx.vehicle.hinge[0], sizeof w.hinge_right);
+        ft_cfd_wing_default_mask(res.box[0] / res.n[0], &w.thickness, &w.smoothing);
+        ft_aero_input in = {&fx.vehicle, &fx.c.flight, &fs, &fx.c.kinematics};
+        char why[384];
+        int half = ft_cfd_symmetry_half_box(&res, &in, &w, why, sizeof why);
+        print_message("case %d: %s\n", c, why);
+        assert_int_equal(half, c == HOVER);
+        assert_non_null(strstr(why, expect[c]));
+    }
+}
+
+/* max |a − b| / max |a| over n values. */
+static double series_differ(const double *a, const double *b, size_t n)
+{
+    double d = 0.0, scale = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        scale = fmax(scale, fabs(a[i]));
+        d = fmax(d, fabs(a[i] - b[i]));
+    }
+    return scale > 0.0 ? d / scale : d;
+}
+
+/* One cycle of the baseline hover through the model at 16³, auto (the
+ * half box) against none: every step's loads of all three parts, the
+ * powers, the cycle means, the span loads and their pressure/viscous split
+ * agree to round-off (bound 1e-10 of each series' peak: ~560 steps of the
+ * same discrete equations, measured ~1e-13). */
+static void test_model_half_box_matches_full_box(void **state)
+{
+    (void)state;
+    fixture fx;
+    cfd_model_run half, full;
+    ft_cfd_options o = cfd_options(16, 1, 1);
+    cfd_model_run_baseline(&o, 16, &fx, &half);
+    o.symmetry = FT_CFD_SYMMETRY_NONE;
+    cfd_model_run_baseline(&o, 16, &fx, &full);
+    const ft_cfd_run *a = full.r, *b = half.r;
+    assert_int_equal(a->half_box, 0);
+    assert_int_equal(b->half_box, 1);
+    assert_int_equal(a->steps, b->steps);
+    const size_t ns = (size_t)a->steps, nsp = (size_t)a->span_phases * 2 * (size_t)a->span_bins;
+    double d = series_differ(a->t, b->t, ns);
+    for (int p = 0; p < 3; p++) {
+        d = fmax(d, series_differ(a->F[p], b->F[p], 3 * ns));
+        d = fmax(d, series_differ(a->M[p], b->M[p], 3 * ns));
+    }
+    for (int w = 0; w < 2; w++)
+        d = fmax(d, series_differ(a->P[w], b->P[w], ns));
+    print_message("per-step loads and powers differ by %.2e\n", d);
+    assert_true(d < 1e-10);
+    double dm = 0.0;
+    for (int k = 0; k < 7; k++) /* component by component: Fy, Mx, Mz are ~0 */
+        if (k != 1 && k != 3 && k != 5)
+            dm = fmax(dm, fabs(a->cycle_mean[k] - b->cycle_mean[k]) / fabs(a->cycle_mean[k]));
+    double ds = fmax(series_differ(a->span_F, b->span_F, 3 * nsp),
+                     series_differ(a->span_P, b->span_P, nsp));
+    double dx = fmax(series_differ(a->split_F, b->split_F, 6 * nsp),
+                     series_differ(a->split_P, b->split_P, 2 * nsp));
+    print_message("cycle means differ by %.2e, span loads by %.2e, their split by %.2e\n", dm,
+                  ds, dx);
+    assert_true(dm < 1e-10 && ds < 1e-10 && dx < 1e-10);
+    cfd_model_run_free(&half);
+    cfd_model_run_free(&full);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -495,6 +608,8 @@ int main(void)
         cmocka_unit_test(test_half_box_matches_full_box),
         cmocka_unit_test(test_half_box_refuses_asymmetric_options),
         cmocka_unit_test(test_checkpoint_records_symmetry),
+        cmocka_unit_test(test_auto_falls_back_when_asymmetric),
+        cmocka_unit_test(test_model_half_box_matches_full_box),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
