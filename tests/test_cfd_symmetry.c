@@ -116,12 +116,13 @@ static double spectra_differ(const pair *p, ft_fft_parity parity)
 
 /* The half-box transform of an even (odd) field is the full-box FFT of its
  * mirrored field on the stored wavenumbers, and the round trip returns
- * N f; two shapes, one with odd nx. */
+ * N f; shapes with odd nx and with odd ny/2 (the recurrences end on
+ * either parity). */
 static void test_transforms_match_full_box(void **state)
 {
     (void)state;
-    const int shapes[][3] = {{8, 12, 6}, {9, 16, 10}};
-    for (size_t s = 0; s < 2; s++) {
+    const int shapes[][3] = {{8, 12, 6}, {9, 16, 10}, {6, 10, 4}, {5, 6, 3}};
+    for (size_t s = 0; s < sizeof shapes / sizeof *shapes; s++) {
         pair p;
         pair_make(&p, shapes[s]);
         assert_int_equal(p.H->n[1], shapes[s][1] / 2 + 1);

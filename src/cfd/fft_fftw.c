@@ -127,10 +127,11 @@ void ft_fft_destroy(ft_fft **pf)
         fftw_destroy_plan(f->forward);
     if (f->backward)
         fftw_destroy_plan(f->backward);
-    if (f->y_even)
-        fftw_destroy_plan(f->y_even);
-    if (f->y_odd)
-        fftw_destroy_plan(f->y_odd);
+    if (f->y_dft)
+        fftw_destroy_plan(f->y_dft);
+    fftw_free(f->y_scratch);
+    free(f->y_sin);
+    free(f->y_cos);
     ft_fft_mpi_free(f->mpi);
     free(f);
     *pf = NULL;

@@ -20,8 +20,11 @@ struct ft_fft {
     fftw_plan forward, backward;
     ft_fft_mpi *mpi;     /* NULL: serial backend                          */
     /* mirror handles (fft_mirror.c): forward/backward are the (z, x)
-     * transforms of every y-plane, these the y transforms in place */
-    fftw_plan y_even, y_odd;
+     * transforms of every y-plane; y_dft the length-ny/2 DFT along y of one
+     * z-slab in a scratch slab (one per thread), y_sin/y_cos sin, cos(π m/n) */
+    fftw_plan y_dft;
+    double *y_scratch, *y_sin, *y_cos;
+    int y_threads;
     long count;
     double seconds;
 };

@@ -1,40 +1,65 @@
 /* Mirror (half-box) handles of the FFT layer (fft.h): fields even or odd
  * in y, stored on the planes y = 0 .. L_y/2.
  *
- * Forward: the y transform first, in physical space (DCT-I REDFT00 on the
- * N_y/2 + 1 planes, or DST-I RODFT00 on the N_y/2 − 1 interior ones), then
- * r2c in (z, x) on every plane, then for an odd field the factor −i.
- * Backward: the reverse (factor +i, c2r, the same r2r: both are their own
- * inverses up to the factor 2(n − 1) = N_y and 2(n' + 1) = N_y). The
- * transforms along different axes commute, so doing y on the real data
- * keeps the r2r transforms real. Plans are FFTW guru plans on a scratch
- * field, executed on any field through the new-array interface; the odd
- * plan starts one plane in (px doubles), at the same alignment in every
- * field from ft_fft_alloc_field.
+ * Forward: the y transform first, in physical space, then r2c in (z, x)
+ * on every plane, then for an odd field the factor −i. Backward: the
+ * reverse (factor +i, c2r, the same y transform: DCT-I and DST-I are their
+ * own inverses up to the factor 2n = N_y). The transforms along different
+ * axes commute, and the y transforms have real coefficients, so they act
+ * on the real rows read as complex pairs z = f(2q) + i f(2q + 1): the
+ * transform of z is that of both columns at once.
+ *
+ * The y transforms (n = N_y/2; FFTW's REDFT00 / RODFT00, whose own r2r
+ * plans are padded real FFTs of length 2n, strided: slower than the whole
+ * full-box transform) by one complex DFT of length n per z-slab, Y_k =
+ * Σ_{m<n} y_m e^{−2πi km/n}, θ_m = π m/n (Numerical Recipes' cosft1 and
+ * sinft, for complex data; derivation in docs/theory.md §9):
+ *   DCT-I, G_j = z_0 + (−1)^j z_n + 2 Σ_{0<m<n} z_m cos(j θ_m), j = 0..n:
+ *     y_0 = z_0 + z_n,  y_m = (z_m + z_{n−m}) − 2 sin θ_m (z_m − z_{n−m});
+ *     G_{2k} = (Y_k + Y_{n−k})/2,  G_{2k+1} = G_{2k−1} + (i/2)(Y_k − Y_{n−k}),
+ *     G_1 = z_0 − z_n + 2 Σ_{0<m<n} z_m cos θ_m (summed directly);
+ *   DST-I, S_j = 2 Σ_{0<m<n} z_m sin(j θ_m), j = 1..n−1 (z_0 = z_n = 0):
+ *     y_0 = 0,  y_m = 2 sin θ_m (z_m + z_{n−m}) + (z_m − z_{n−m});
+ *     S_{2k} = (i/2)(Y_k − Y_{n−k}),  S_{2k+1} = S_{2k−1} + (Y_k + Y_{n−k})/2,
+ *     S_1 = Y_0/2  (Y_n ≡ Y_0).
+ * The DFT runs in a scratch slab (n + 1 planes of nkx complex values, in
+ * cache) with the kx index as FFTW's vector loop.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <fftw3.h>
 
 #include "cfd/fft_impl.h"
+#include "cfd/omp.h"
 
 size_t ft_fft_field_doubles_mirror(const int n[3])
 {
     return 2u * ((size_t)n[0] / 2 + 1) * ((size_t)n[1] / 2 + 1) * (size_t)n[2];
 }
 
-/* Plan the four transforms on scratch (layout filled in). */
-static int plan(ft_fft *f, double *scratch, unsigned flags)
+/* Plan the transforms on scratch (layout filled in), the y tables and
+ * scratch slabs for `threads` threads. */
+static int plan(ft_fft *f, double *scratch, int threads, unsigned flags)
 {
     const ft_fft_layout *L = &f->layout;
-    const int nx = L->n[0], ny = L->n[1], nz = L->n[2], px = L->px, nkx = L->nkx;
-    /* y along the planes of every (z, x) column; x over the real points */
-    fftw_iodim cols[2] = {{nz, ny * px, ny * px}, {nx, 1, 1}};
-    fftw_iodim even = {ny, px, px}, odd = {ny - 2, px, px};
-    fftw_r2r_kind dct = FFTW_REDFT00, dst = FFTW_RODFT00;
-    f->y_even = fftw_plan_guru_r2r(1, &even, 2, cols, scratch, scratch, &dct, flags);
-    f->y_odd = fftw_plan_guru_r2r(1, &odd, 2, cols, scratch + px, scratch + px, &dst, flags);
+    const int nx = L->n[0], ny = L->n[1], nz = L->n[2], px = L->px, nkx = L->nkx, n = ny - 1;
+    f->y_threads = threads;
+    f->y_scratch = fftw_malloc((size_t)threads * ny * px * sizeof(double));
+    f->y_sin = malloc((size_t)n * sizeof(double));
+    f->y_cos = malloc((size_t)n * sizeof(double));
+    if (!f->y_scratch || !f->y_sin || !f->y_cos)
+        return 0;
+    for (int m = 0; m < n; m++) {
+        f->y_sin[m] = sin(M_PI * m / n);
+        f->y_cos[m] = cos(M_PI * m / n);
+    }
+    /* the DFT of length n along the planes of one slab, every kx a vector
+     * element; planned on the first scratch slab (executed on each) */
+    fftw_iodim y = {n, nkx, nkx}, kx = {nkx, 1, 1};
+    fftw_complex *slab = (fftw_complex *)f->y_scratch;
+    f->y_dft = fftw_plan_guru_dft(1, &y, 1, &kx, slab, slab, FFTW_FORWARD, flags);
     /* (z, x) of every plane, in FFTW's in-place r2c padding */
     fftw_iodim fw[2] = {{nz, ny * px, ny * nkx}, {nx, 1, 1}}, fw_planes = {ny, px, nkx};
     fftw_iodim bw[2] = {{nz, ny * nkx, ny * px}, {nx, 1, 1}}, bw_planes = {ny, nkx, px};
@@ -42,7 +67,7 @@ static int plan(ft_fft *f, double *scratch, unsigned flags)
                                         flags);
     f->backward = fftw_plan_guru_dft_c2r(2, bw, 1, &bw_planes, (fftw_complex *)scratch, scratch,
                                          flags);
-    return f->y_even && f->y_odd && f->forward && f->backward;
+    return f->y_dft && f->forward && f->backward;
 }
 
 ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort effort,
@@ -88,7 +113,7 @@ ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort eff
         st = ft_error_set(err, FT_EINVAL, "fftw_init_threads failed");
     } else {
         fftw_plan_with_nthreads(threads);
-        int ok = plan(f, scratch, ft_fft_planner_flags(effort));
+        int ok = plan(f, scratch, threads, ft_fft_planner_flags(effort));
         fftw_plan_with_nthreads(1);
         if (!ok)
             st = ft_error_set(err, FT_EINVAL, "FFTW could not plan a %d x %d x %d half-box transform",
@@ -112,25 +137,94 @@ static void times_i(const ft_fft_layout *L, double *field, double s)
     }
 }
 
-/* Zero the physical planes y = 0 and L_y/2 of an odd field. */
-static void zero_mirror_planes(const ft_fft_layout *L, double *field)
+/* One z-slab (n + 1 planes of nkx complex pairs z, row stride nkx) through
+ * the DCT-I or DST-I, using the scratch slab w (header comment). */
+static void y_slab(const ft_fft *f, double *slab, double *w, ft_fft_parity parity)
 {
-    const size_t row = (size_t)L->px * sizeof(double);
-    for (int k = 0; k < L->nz_local; k++) {
-        memset(field + (size_t)k * L->n[1] * L->px, 0, row);
-        memset(field + ((size_t)k * L->n[1] + L->n[1] - 1) * L->px, 0, row);
+    const int nkx = f->layout.nkx, n = f->layout.n[1] - 1;
+    const size_t row = 2 * (size_t)nkx;
+    const double *sn = f->y_sin, *cs = f->y_cos;
+    const int odd = parity == FT_FFT_ODD;
+    /* y_m into the scratch planes 0 .. n−1; DCT: G_1 into plane n */
+    double *g1 = w + (size_t)n * row;
+    for (size_t q = 0; q < row; q++) {
+        const double z0 = slab[q], zn = slab[(size_t)n * row + q];
+        w[q] = odd ? 0.0 : z0 + zn;
+        g1[q] = z0 - zn;
+    }
+    for (int m = 1; m < n; m++) {
+        const double *a = slab + (size_t)m * row, *b = slab + (size_t)(n - m) * row;
+        double *y = w + (size_t)m * row;
+        const double s2 = 2.0 * sn[m], c2 = 2.0 * cs[m];
+        if (odd)
+            for (size_t q = 0; q < row; q++)
+                y[q] = s2 * (a[q] + b[q]) + (a[q] - b[q]);
+        else
+            for (size_t q = 0; q < row; q++) {
+                y[q] = (a[q] + b[q]) - s2 * (a[q] - b[q]);
+                g1[q] += c2 * a[q];
+            }
+    }
+    fftw_execute_dft(f->y_dft, (fftw_complex *)w, (fftw_complex *)w);
+    /* the recurrences, plane by plane (k and n − k: Y_n is Y_0) */
+    double *out1 = slab + row; /* G_1 or S_1 */
+    if (odd) {
+        for (size_t q = 0; q < row; q++) {
+            slab[q] = 0.0;
+            slab[(size_t)n * row + q] = 0.0;
+            out1[q] = 0.5 * w[q];
+        }
+    } else {
+        for (size_t q = 0; q < row; q++) {
+            slab[q] = w[q];
+            out1[q] = g1[q];
+        }
+    }
+    for (int k = 1; 2 * k <= n; k++) {
+        const double *yk = w + (size_t)k * row, *yl = w + (size_t)(n - k) * row;
+        double *even = slab + (size_t)(2 * k) * row;
+        const double *prev = slab + (size_t)(2 * k - 1) * row;
+        double *next = 2 * k + 1 <= n ? slab + (size_t)(2 * k + 1) * row : NULL;
+        for (size_t q = 0; q < row; q += 2) {
+            /* h = (Y_k + Y_{n−k})/2,  d = (i/2)(Y_k − Y_{n−k}) */
+            const double hr = 0.5 * (yk[q] + yl[q]), hi = 0.5 * (yk[q + 1] + yl[q + 1]);
+            const double dr = -0.5 * (yk[q + 1] - yl[q + 1]), di = 0.5 * (yk[q] - yl[q]);
+            if (odd) {
+                if (2 * k < n) {
+                    even[q] = dr;
+                    even[q + 1] = di;
+                }
+                if (next && 2 * k + 1 < n) {
+                    next[q] = prev[q] + hr;
+                    next[q + 1] = prev[q + 1] + hi;
+                }
+            } else {
+                even[q] = hr;
+                even[q + 1] = hi;
+                if (next) {
+                    next[q] = prev[q] + dr;
+                    next[q + 1] = prev[q + 1] + di;
+                }
+            }
+        }
     }
 }
 
-/* Along y, in place on physical data. */
+/* Along y, in place on physical data: every z-slab, the threads sharing
+ * the slabs (each its own scratch). The row padding (px − nx doubles) is
+ * zeroed first: it rides along as the imaginary part of the last pair,
+ * and junk there would reach the real part through the complex DFT. */
 static void y_transform(ft_fft *f, double *field, ft_fft_parity parity)
 {
-    if (parity == FT_FFT_ODD) {
-        double *in = field + f->layout.px;
-        fftw_execute_r2r(f->y_odd, in, in);
-        zero_mirror_planes(&f->layout, field);
-    } else {
-        fftw_execute_r2r(f->y_even, field, field);
+    const ft_fft_layout *L = &f->layout;
+    const size_t slab = (size_t)L->n[1] * L->px;
+    const int pad = L->px - L->n[0];
+    FT_OMP(parallel for schedule(static) num_threads(f->y_threads))
+    for (int k = 0; k < L->nz_local; k++) {
+        double *s = field + (size_t)k * slab;
+        for (int j = 0; j < L->n[1]; j++)
+            memset(s + (size_t)j * L->px + L->n[0], 0, (size_t)pad * sizeof(double));
+        y_slab(f, s, f->y_scratch + (size_t)ft_omp_thread() * slab, parity);
     }
 }
 
