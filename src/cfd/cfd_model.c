@@ -757,14 +757,8 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
     ft_cfd_wing right;
     q->half_box = 0;
     wing_of(q, in, &right);
-    char why[384];
-    q->half_box = q->run.half_box = ft_cfd_symmetry_half_box(&q->opt, in, &right, why, sizeof why);
-    if (q->opt.progress) {
-        ft_cfd_progress_info pi;
-        memset(&pi, 0, sizeof pi);
-        pi.notice = why;
-        q->opt.progress(q->opt.progress_ctx, &pi);
-    }
+    q->half_box = q->run.half_box = ft_cfd_symmetry_half_box(&q->opt, in, &right, q->run.symmetry,
+                                                             sizeof q->run.symmetry);
     ft_ns_options so;
     solver_options(q, in, &so);
     ft_ns_solver *s = NULL;
