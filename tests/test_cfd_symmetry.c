@@ -45,12 +45,12 @@ typedef struct {
     double *f, *h;
 } pair;
 
-static void pair_make(pair *p, const int n[3])
+static void pair_make(pair *p, const int n[3], int threads)
 {
     ft_error err;
     memset(p, 0, sizeof *p);
     if (ft_fft_create(n, 1, FT_NS_FFT_ESTIMATE, NULL, &p->full, &err) != FT_OK ||
-        ft_fft_create_mirror(n, 1, FT_NS_FFT_ESTIMATE, &p->half, &err) != FT_OK)
+        ft_fft_create_mirror(n, threads, FT_NS_FFT_ESTIMATE, &p->half, &err) != FT_OK)
         fail_msg("create: %s", err.message);
     p->F = ft_fft_get_layout(p->full);
     p->H = ft_fft_get_layout(p->half);
@@ -117,14 +117,15 @@ static double spectra_differ(const pair *p, ft_fft_parity parity)
 /* The half-box transform of an even (odd) field is the full-box FFT of its
  * mirrored field on the stored wavenumbers, and the round trip returns
  * N f; shapes with odd nx and with odd ny/2 (the recurrences end on
- * either parity). */
+ * either parity), and 2 threads (the z-slabs shared). */
 static void test_transforms_match_full_box(void **state)
 {
     (void)state;
-    const int shapes[][3] = {{8, 12, 6}, {9, 16, 10}, {6, 10, 4}, {5, 6, 3}};
+    const int shapes[][4] = {{8, 12, 6, 1}, {9, 16, 10, 1}, {6, 10, 4, 1}, {5, 6, 3, 1},
+                             {16, 12, 10, 2}};
     for (size_t s = 0; s < sizeof shapes / sizeof *shapes; s++) {
         pair p;
-        pair_make(&p, shapes[s]);
+        pair_make(&p, shapes[s], shapes[s][3]);
         assert_int_equal(p.H->n[1], shapes[s][1] / 2 + 1);
         assert_int_equal(p.H->mirror, 1);
         for (int par = 0; par < 2; par++) {
@@ -165,7 +166,7 @@ static void test_derivative_matches_full_box(void **state)
     const int n[3] = {8, 16, 6};
     const double len[3] = {1.0, 2.5, 1.5};
     pair p;
-    pair_make(&p, n);
+    pair_make(&p, n, 1);
     ft_ns_grid g;
     ft_error err;
     assert_int_equal(ft_ns_grid_init(&g, n, len, 0.0, &err), FT_OK);

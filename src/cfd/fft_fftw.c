@@ -56,27 +56,21 @@ unsigned ft_fft_planner_flags(ft_ns_fft_effort effort)
     }
 }
 
-ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
-                        const ft_ns_comm *comm, ft_fft **out, ft_error *err)
+ft_status ft_fft_check_args(const int n[3], int threads, ft_error *err)
 {
-    *out = NULL;
     for (int a = 0; a < 3; a++)
         if (n[a] < 1)
             return ft_error_set(err, FT_EINVAL, "FFT grid size n[%d] = %d must be >= 1", a, n[a]);
     if (threads < 1)
         return ft_error_set(err, FT_EINVAL, "FFT threads = %d must be >= 1", threads);
-    ft_fft *f = calloc(1, sizeof *f);
-    if (!f)
-        return ft_error_set(err, FT_ENOMEM, "out of memory for the FFT layer");
-    ft_fft_layout *L = &f->layout;
-    memcpy(L->n, n, sizeof L->n);
-    ft_status st = FT_OK;
-    if (comm) {
-        if ((st = ft_fft_mpi_plan(f, comm, threads, ft_fft_planner_flags(effort), err)) != FT_OK)
-            ft_fft_destroy(&f);
-        *out = f;
-        return st;
-    }
+    return FT_OK;
+}
+
+void ft_fft_serial_layout(ft_fft_layout *L, const int n[3], int ny, size_t field_doubles)
+{
+    L->n[0] = n[0];
+    L->n[1] = ny;
+    L->n[2] = n[2];
     L->z0 = 0;
     L->nz_local = n[2];
     L->nkx = n[0] / 2 + 1;
@@ -85,10 +79,31 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
     L->mid_axis = 1;
     L->slow0 = 0;
     L->n_slow_local = n[2];
-    L->n_mid = n[1];
-    L->field_doubles = ft_fft_field_doubles(n, NULL);
+    L->n_mid = ny;
+    L->field_doubles = field_doubles;
     L->ranks = 1;
     L->rank = 0;
+}
+
+ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
+                        const ft_ns_comm *comm, ft_fft **out, ft_error *err)
+{
+    *out = NULL;
+    ft_status st = ft_fft_check_args(n, threads, err);
+    if (st != FT_OK)
+        return st;
+    ft_fft *f = calloc(1, sizeof *f);
+    if (!f)
+        return ft_error_set(err, FT_ENOMEM, "out of memory for the FFT layer");
+    ft_fft_layout *L = &f->layout;
+    memcpy(L->n, n, sizeof L->n);
+    if (comm) {
+        if ((st = ft_fft_mpi_plan(f, comm, threads, ft_fft_planner_flags(effort), err)) != FT_OK)
+            ft_fft_destroy(&f);
+        *out = f;
+        return st;
+    }
+    ft_fft_serial_layout(L, n, n[1], ft_fft_field_doubles(n, NULL));
 
     double *scratch = ft_fft_alloc_field(f);
     if (!scratch) {

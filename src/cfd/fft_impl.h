@@ -29,6 +29,13 @@ struct ft_fft {
     double seconds;
 };
 
+/* The arguments every backend checks first (FT_EINVAL). */
+ft_status ft_fft_check_args(const int n[3], int threads, ft_error *err);
+
+/* One rank's layout with FFTW's serial r2c order: z slow, y middle over
+ * ny planes (the grid's, or a half box's), x fastest. */
+void ft_fft_serial_layout(ft_fft_layout *L, const int n[3], int ny, size_t field_doubles);
+
 /* FFTW planner flags of an effort. */
 unsigned ft_fft_planner_flags(ft_ns_fft_effort effort);
 

@@ -56,10 +56,13 @@ static int plan(ft_fft *f, double *scratch, int threads, unsigned flags)
         f->y_cos[m] = cos(M_PI * m / n);
     }
     /* the DFT of length n along the planes of one slab, every kx a vector
-     * element; planned on the first scratch slab (executed on each) */
+     * element; planned on the first scratch slab (executed on each), with
+     * one thread: the slabs are shared among the threads (y_transform) */
     fftw_iodim y = {n, nkx, nkx}, kx = {nkx, 1, 1};
     fftw_complex *slab = (fftw_complex *)f->y_scratch;
+    fftw_plan_with_nthreads(1);
     f->y_dft = fftw_plan_guru_dft(1, &y, 1, &kx, slab, slab, FFTW_FORWARD, flags);
+    fftw_plan_with_nthreads(threads);
     /* (z, x) of every plane, in FFTW's in-place r2c padding */
     fftw_iodim fw[2] = {{nz, ny * px, ny * nkx}, {nx, 1, 1}}, fw_planes = {ny, px, nkx};
     fftw_iodim bw[2] = {{nz, ny * nkx, ny * px}, {nx, 1, 1}}, bw_planes = {ny, nkx, px};
@@ -74,37 +77,20 @@ ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort eff
                                ft_fft **out, ft_error *err)
 {
     *out = NULL;
-    for (int a = 0; a < 3; a++)
-        if (n[a] < 1)
-            return ft_error_set(err, FT_EINVAL, "FFT grid size n[%d] = %d must be >= 1", a, n[a]);
+    ft_status st = ft_fft_check_args(n, threads, err);
+    if (st != FT_OK)
+        return st;
     if (n[1] < 4 || n[1] % 2 != 0)
         return ft_error_set(err, FT_EINVAL,
                             "cfd: a half box needs an even ny >= 4 (got %d): the mirror planes "
                             "y = 0 and Ly/2 must be grid planes",
                             n[1]);
-    if (threads < 1)
-        return ft_error_set(err, FT_EINVAL, "FFT threads = %d must be >= 1", threads);
     ft_fft *f = calloc(1, sizeof *f);
     if (!f)
         return ft_error_set(err, FT_ENOMEM, "out of memory for the FFT layer");
     ft_fft_layout *L = &f->layout;
-    L->n[0] = n[0];
-    L->n[1] = n[1] / 2 + 1;
-    L->n[2] = n[2];
-    L->z0 = 0;
-    L->nz_local = n[2];
-    L->nkx = n[0] / 2 + 1;
-    L->px = 2 * L->nkx;
-    L->slow_axis = 2;
-    L->mid_axis = 1;
-    L->slow0 = 0;
-    L->n_slow_local = n[2];
-    L->n_mid = L->n[1];
-    L->field_doubles = ft_fft_field_doubles_mirror(n);
-    L->ranks = 1;
-    L->rank = 0;
+    ft_fft_serial_layout(L, n, n[1] / 2 + 1, ft_fft_field_doubles_mirror(n));
     L->mirror = 1;
-    ft_status st = FT_OK;
     double *scratch = ft_fft_alloc_field(f);
     if (!scratch) {
         st = ft_error_set(err, FT_ENOMEM, "out of memory for an FFT scratch field (%zu bytes)",
