@@ -464,6 +464,47 @@ static void test_checkpoint_records_symmetry(void **state)
     remove(path_full);
 }
 
+/* A part that reaches the mirror plane during a run changes what its loads
+ * mean (its own, or it and its image): the step that finds it there fails
+ * (FT_ERANGE) naming the part, and a body on the plane from the start is
+ * fine. An ellipsoid of radius 0.2 at y = 0.5 moving at −2 toward the
+ * plane reaches it (with its edge h) after ~0.1. */
+static void test_part_reaching_the_plane_is_refused(void **state)
+{
+    (void)state;
+    ft_ns_options o;
+    ft_ns_options_default(&o);
+    for (int k = 0; k < 3; k++) {
+        o.n[k] = 16;
+        o.length[k] = 2.0;
+    }
+    o.mirror_y = 1;
+    o.dt_fixed = 5e-3;
+    o.c_eta = 1e-2;
+    ft_ns_solver *s = NULL;
+    ft_error err;
+    assert_int_equal(ft_ns_create(&o, &s, &err), FT_OK);
+    ft_ns_ellipsoid e;
+    memset(&e, 0, sizeof e);
+    e.center[0] = e.center[2] = 1.0;
+    e.center[1] = 0.5;
+    e.semi_axes[0] = e.semi_axes[1] = e.semi_axes[2] = 0.2;
+    e.velocity[1] = -2.0;
+    e.smoothing = 0.125;
+    assert_int_equal(ft_ns_add_ellipsoid(s, &e, NULL, &err), FT_OK);
+    ft_status st = FT_OK;
+    int steps = 0;
+    while (st == FT_OK && steps < 100) {
+        st = ft_ns_step(s, 0.0, &err);
+        steps++;
+    }
+    print_message("after %d steps: %s\n", steps, err.message);
+    assert_int_equal(st, FT_ERANGE);
+    assert_non_null(strstr(err.message, "mirror plane"));
+    assert_true(steps > 5 && steps < 40); /* 0.5 − 0.2 − h = 0.175 at speed 2: t ≈ 0.09 */
+    ft_ns_destroy(&s);
+}
+
 /* The half box's option checks: odd ny, a turn (Ω_z), a side stream. */
 static void test_half_box_refuses_asymmetric_options(void **state)
 {
@@ -610,6 +651,7 @@ int main(void)
         cmocka_unit_test(test_half_box_matches_full_box),
         cmocka_unit_test(test_half_box_refuses_asymmetric_options),
         cmocka_unit_test(test_checkpoint_records_symmetry),
+        cmocka_unit_test(test_part_reaching_the_plane_is_refused),
         cmocka_unit_test(test_auto_falls_back_when_asymmetric),
         cmocka_unit_test(test_model_half_box_matches_full_box),
     };
