@@ -40,6 +40,8 @@ typedef struct {
     double eta_seconds; /* estimate to max_cycles         */
     const char *notice; /* non-NULL once: a message for the user (which
                            checkpoint a resumed run started from)   */
+    const char *setup;  /* non-NULL on an evaluation's first step:
+                           which box and why (ft_cfd_run.symmetry)  */
 } ft_cfd_progress_info;
 
 /* How an evaluation began (ft_cfd_run.start). */

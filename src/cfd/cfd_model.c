@@ -419,7 +419,7 @@ static void resample(const cfd_state *q, const ft_aero_input *in, ft_cycle_loads
     }
 }
 
-static void report_progress(const cfd_state *q, ft_ns_solver *s, double t_start)
+static void report_progress(const cfd_state *q, ft_ns_solver *s, double t_start, int first)
 {
     const ft_cfd_run *r = &q->run;
     ft_ns_stats ns;
@@ -430,7 +430,9 @@ static void report_progress(const cfd_state *q, ft_ns_solver *s, double t_start)
     const double left = q->opt.max_cycles - t0;
     double done = left > 0.0 ? (ns.t - t0) / left : 1.0, el = now() - t_start;
     ft_cfd_progress_info pi = {r->cycles, ns.t - r->cycles, ns.t, ns.dt, ns.cfl, ns.steps, lift,
-                               el, done > 0.0 ? el * (1.0 - done) / done : 0.0, NULL};
+                               el, done > 0.0 ? el * (1.0 - done) / done : 0.0, NULL, NULL};
+    if (first)
+        pi.setup = r->symmetry;
     q->opt.progress(q->opt.progress_ctx, &pi);
 }
 
@@ -777,6 +779,7 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
     if (st == FT_OK && !r->resumed && has_phase0(q))
         st = field_frame(q, &rc, s, 0, err);
     /* step onto every event (next_event), then do what it asks */
+    int first_step = 1;
     while (st == FT_OK && !finished(q)) {
         double t = ft_ns_time(s);
         st = ft_ns_step(s, next_event(q, t) - t, err);
@@ -790,7 +793,8 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
         if (st == FT_OK)
             st = record_step(q, in, s, err);
         if (st == FT_OK && q->opt.progress)
-            report_progress(q, s, t_start);
+            report_progress(q, s, t_start, first_step);
+        first_step = 0;
         if (st == FT_OK)
             st = after_step(q, &rc, in, s, u, t_start, err);
     }

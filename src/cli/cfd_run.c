@@ -25,6 +25,8 @@ static void progress(void *vctx, const ft_cfd_progress_info *p)
             fprintf(stderr, "cfd: %s\n", p->notice);
         return;
     }
+    if (p->setup && !c->quiet)
+        fprintf(stderr, "cfd: %s\n", p->setup);
     if (c->quiet || (p->seconds - c->last_print < 5.0 && p->phase > 1e-9))
         return;
     c->last_print = p->seconds;

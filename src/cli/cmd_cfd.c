@@ -341,7 +341,6 @@ int cmd_cfd(int argc, char **argv)
                 ft_cfd_start_name(run->start),
                 run->start == FT_CFD_START_RESUMED && run->warm ? " of a warm-started run" : "",
                 run->cycles_run, run->wall_seconds);
-        fprintf(stderr, "cfd: %s\n", run->symmetry);
         if (run->field_frames > 0)
             fprintf(stderr,
                     "cfd: fields of the last cycle at %d phases in %s (open %s/fields.xmf)\n",
