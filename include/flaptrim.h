@@ -1,9 +1,13 @@
 /* flaptrim.h — the whole public API of libflaptrim in one include
  * (DESIGN.md): status codes, geometry and kinematics, the aerodynamic-model
  * contract and its models (QS, CFD, CFD levels, external solver), trim,
- * sweeps, coupling, stability, optimisation, validation, and the flat JSON
- * entry layer. flaptrim/cfd_mpi.h is left out: it needs <mpi.h>; include it
- * yourself in an MPI program. */
+ * sweeps, coupling, studies (the [coupling] model, resumable coupling),
+ * stability, optimisation, validation, the flat JSON entry layer, and the
+ * output files (output sets, CSV tables, plots, sweep files, the validation
+ * report). flaptrim/cfd_mpi.h is left out: it needs <mpi.h>; include it
+ * yourself in an MPI program. So are the headers of JSON trees
+ * (flaptrim/json_file.h, loads_io.h, results_json.h): they need cJSON's
+ * include path (pkg-config --cflags flaptrim). */
 #ifndef FLAPTRIM_H
 #define FLAPTRIM_H
 
@@ -16,10 +20,10 @@
 #include "flaptrim/aero.h"
 #include "flaptrim/qs.h"
 
-#include "flaptrim/cfd.h"
+#include "flaptrim/ns.h"
 #include "flaptrim/cfd_domain.h"
-#include "flaptrim/cfd_insect.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/cfd_masks.h"
+#include "flaptrim/ns_io.h"
 #include "flaptrim/cfd_levels.h"
 #include "flaptrim/cfd_model.h"
 #include "flaptrim/external.h"
@@ -29,6 +33,7 @@
 #include "flaptrim/trim_options.h"
 #include "flaptrim/trim_uncertainty.h"
 #include "flaptrim/sweep.h"
+#include "flaptrim/study.h"
 #include "flaptrim/couple.h"
 #include "flaptrim/stability.h"
 #include "flaptrim/optimize.h"
@@ -36,5 +41,11 @@
 #include "flaptrim/case.h"
 #include "flaptrim/validate.h"
 #include "flaptrim/capi.h"
+
+#include "flaptrim/output.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/plot.h"
+#include "flaptrim/sweep_output.h"
+#include "flaptrim/validate_report.h"
 
 #endif

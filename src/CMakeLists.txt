@@ -1,30 +1,41 @@
 # libflaptrim: one list per module; the CLI is a thin program on top.
-set(FT_CORE core/status.c core/units.c)
-set(FT_CASE case/case.c case/case_keys.c case/suggest.c case/case_hash.c)
+set(FT_CORE core/status.c core/units.c core/option_check.c)
+set(FT_CASE case/case.c case/case_report.c case/case_check.c case/case_keys.c case/module_defaults.c case/suggest.c
+    case/case_hash.c)
 set(FT_MODEL model/planform.c model/vehicle.c model/kinematics.c model/flight.c)
-set(FT_AERO model/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
-set(FT_TRIM trim/trim_options.c trim/equations.c trim/newton.c trim/sweep.c trim/uncertainty.c)
-set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c)
+set(FT_AERO aero/aero.c qs/coefficients.c qs/qs.c qs/body_aero.c)
+set(FT_TRIM trim/trim_options.c trim/equations.c trim/trim.c trim/uncertainty.c)
+set(FT_COUPLE couple/delta.c couple/couple.c couple/external.c couple/kinematics_file.c)
 set(FT_OPTIMIZE optimize/free_keys.c optimize/sqp.c optimize/optimize.c optimize/nested.c
   optimize/simultaneous.c)
 set(FT_STABILITY stability/rigid_body.c stability/modes.c stability/floquet.c stability/analyse.c)
-set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c io/loads_io.c io/h5fields.c io/checkpoint.c
-  io/kinematics_file.c io/airloads_file.c)
-set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/memory.c cfd/rhs.c cfd/projection.c cfd/sponge.c
+set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsutil.c
+  io/h5_plumbing.c io/h5fields_layout.c io/h5fields_writer.c io/h5fields_frame.c io/h5fields_xdmf.c
+  io/h5fields_read.c io/checkpoint_hash.c io/checkpoint_item.c io/checkpoint_seal.c
+  io/checkpoint_write.c io/checkpoint_read.c
+  io/airloads_file.c)
+set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/rhs.c cfd/projection.c cfd/sponge.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
-  cfd/mask_wing.c cfd/cfd_model.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
+  cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+# results: the files and JSON documents of the commands (loads histories,
+# summaries, trim/sweep/stability/optimize JSON, sweep tables and plots), above
+# case/ and the studies whose results they write; io/ below knows none of them
+set(FT_RESULTS results/loads_io.c results/cycle_output.c results/summary_json.c results/trim_json.c
+  results/sweep_json.c results/stability_json.c results/optimize_json.c results/sweep_output.c)
+# study: above one trim: sweeps, the [coupling] model, resumable coupling (flaptrim/study.h)
+set(FT_STUDY study/sweep.c study/hooks.c study/cfd_prepare.c study/hf_model.c study/couple_store.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
-  validate/wing.c validate/flap.c validate/hover.c validate/insect.c)
+  validate/wing.c validate/flap.c validate/hover.c validate/insect.c validate/report.c
+  validate/report_plots.c)
 
 # capi: the flat JSON entry layer (flaptrim/capi.h) that python/flaptrim calls,
-# and the builders of the commands' JSON and tables it uses (io/results_json.h)
+# and the builders of the commands' JSON and tables it uses (flaptrim/results_json.h)
 set(FT_CAPI capi/capi_case.c capi/capi_cycle.c capi/capi_sweep.c capi/capi_stability.c
-  capi/capi_optimize.c io/summary_json.c io/trim_json.c io/sweep_json.c io/stability_json.c
-  io/optimize_json.c)
+  capi/capi_optimize.c)
 
 add_library(flaptrim ${FT_CORE} ${FT_CASE} ${FT_MODEL} ${FT_AERO} ${FT_TRIM} ${FT_COUPLE} ${FT_OPTIMIZE} ${FT_STABILITY} ${FT_IO} ${FT_CFD} ${FT_VALIDATE}
-  ${FT_CAPI})
+  ${FT_STUDY} ${FT_RESULTS} ${FT_CAPI})
 target_include_directories(flaptrim
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -146,7 +157,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/flaptrim DESTINATION ${FLAPTRIM_P
 install(FILES ${PROJECT_BINARY_DIR}/python/_install.py DESTINATION ${FLAPTRIM_PYTHON_INSTALL_DIR}/flaptrim)
 
 add_executable(flaptrim_cli cli/main.c cli/common.c cli/report.c cli/cmd_info.c cli/cmd_qs.c cli/cmd_keys.c cli/cmd_trim.c cli/cmd_sweep.c
-  cli/sweep_output.c cli/cmd_envelope.c cli/cmd_cfd.c cli/cfd_run.c cli/levels_report.c cli/couple_uncertainty.c cli/hf_model.c cli/trim_input.c cli/cmd_couple.c cli/couple_run.c
+  cli/sweep_output.c cli/cmd_envelope.c cli/cmd_cfd.c cli/cfd_run.c cli/levels_report.c cli/couple_uncertainty.c cli/trim_input.c cli/cmd_couple.c cli/couple_run.c
   cli/cmd_validate.c cli/cmd_stability.c cli/sweep_stability.c cli/cmd_optimize.c cli/couple_input.c)
 target_sources(flaptrim_cli PRIVATE cli/wait_policy.c)
 target_compile_definitions(flaptrim_cli PRIVATE FLAPTRIM_VERSION="${PROJECT_VERSION}")
@@ -155,7 +166,10 @@ if(OpenMP_C_FOUND)
   target_compile_definitions(flaptrim_cli PRIVATE FT_CLI_OPENMP)
 endif()
 set_target_properties(flaptrim_cli PROPERTIES OUTPUT_NAME flaptrim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The CLI is a client of the public headers only (include/, from the library
+# target) and of its own (src/cli: "common.h"); src/ is not on its path, so the
+# build refuses a private library header in the program.
+target_include_directories(flaptrim_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_compile_options(flaptrim_cli PRIVATE ${FLAPTRIM_WARNINGS})
 target_link_libraries(flaptrim_cli PRIVATE flaptrim PkgConfig::CJSON)
 if(FLAPTRIM_MPI)

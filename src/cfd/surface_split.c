@@ -1,5 +1,5 @@
-/* Pressure and viscous loads of the solid parts (flaptrim/cfd_io.h,
- * flaptrim/cfd_insect.h; docs/theory.md §9, "Pressure and viscous loads").
+/* Pressure and viscous loads of the solid parts (flaptrim/ns_io.h,
+ * flaptrim/cfd_masks.h; docs/theory.md §9, "Pressure and viscous loads").
  *
  * Surface integrals. On a solid part with outward unit normal n, with
  * ρ = 1 and the strain rate S = (∇u + ∇uᵀ)/2, the fluid's force is
@@ -30,7 +30,7 @@
  * so ∫ w (f_p + f_v) = ∫ w Du/Dt + ∫ w (χ/C_η)(u − u_s). The weight w = χ
  * itself (∫ p ∇χ dV: the surface integral averaged over the level sets of
  * χ through the layer) catches only ∫ (χ²/C_η)(u − u_s): half the drag of
- * a sphere at 32³–48³ (measured, tests/test_cfd_split.c), since each level
+ * a sphere at 32³–48³ (measured, tests/cfd/test_cfd_split.c), since each level
  * surface encloses only the penalization inside it. The surface that
  * encloses the whole penalization force is the outer edge of the layer,
  * the level χ → 0⁺: w = 1 where χ > 0, 0 elsewhere (the mask's support on
@@ -44,7 +44,7 @@
  * viscosity is thus that of the stresses on the outer surface of the
  * smoothed body, the surface on which the body acts.
  *
- * The pressure is the solver's (flaptrim/cfd_io.h): Π̂ = −i k·N̂/|k|² from
+ * The pressure is the solver's (flaptrim/ns_io.h): Π̂ = −i k·N̂/|k|² from
  * the unprojected right-hand side N at the current time, p = Π − |u|²/2
  * (the constant gauge has no gradient), so
  *   f_p = −∇Π + ∇(|u|²/2),
@@ -67,8 +67,8 @@
 #include "cfd/rhs.h"
 #include "cfd/solver.h"
 #include "cfd/wing_strips.h"
-#include "flaptrim/cfd_insect.h"
-#include "flaptrim/cfd_io.h"
+#include "flaptrim/cfd_masks.h"
+#include "flaptrim/ns_io.h"
 
 /* out ← −ν kd² û_c: the Fourier coefficients of ν ∇²u_c. */
 static void laplacian_hat(const ft_ns_solver *s, int c, double *out)
@@ -76,20 +76,16 @@ static void laplacian_hat(const ft_ns_solver *s, int c, double *out)
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const double nu = s->opt.nu, *u = s->uhat[c];
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int p = 0; p < L->n_slow_local; p++)
-        for (int q = 0; q < L->n_mid; q++) {
-            int jy, kz;
-            size_t row = ft_ns_fourier_row(L, p, q, &jy, &kz);
-            const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
-            for (int i = 0; i < L->nkx; i++) {
-                size_t m = 2 * (row + i);
-                const double kx = g->kd[0][i];
-                const double a = -nu * (kx * kx + ky * ky + kzv * kzv);
-                out[m] = a * u[m];
-                out[m + 1] = a * u[m + 1];
-            }
+    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
+        const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
+        for (int i = 0; i < L->nkx; i++) {
+            size_t m = 2 * (row + i);
+            const double kx = g->kd[0][i];
+            const double a = -nu * (kx * kx + ky * ky + kzv * kzv);
+            out[m] = a * u[m];
+            out[m + 1] = a * u[m + 1];
         }
+    }
 }
 
 /* out (unpadded local layout) ← sign · f (physical, padded) [+ out when add]. */

@@ -7,7 +7,7 @@
 #include <stddef.h>
 
 #include "flaptrim/aero.h"
-#include "flaptrim/cfd_insect.h"
+#include "flaptrim/cfd_masks.h"
 #include "flaptrim/cfd_model.h"
 
 /* The least distance [R] of the right wing's mask support (the plate

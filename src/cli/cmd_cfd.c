@@ -8,16 +8,16 @@
 
 #include <cJSON.h>
 
-#include "cli/cfd_run.h"
-#include "cli/levels_report.h"
-#include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/report.h"
-#include "cli/trim_input.h"
+#include "cfd_run.h"
+#include "levels_report.h"
+#include "commands.h"
+#include "common.h"
+#include "report.h"
+#include "trim_input.h"
 #include "flaptrim/cfd_model.h"
-#include "io/csv.h"
-#include "io/loads_io.h"
-#include "io/plot.h"
+#include "flaptrim/csv.h"
+#include "flaptrim/loads_io.h"
+#include "flaptrim/plot.h"
 
 /* Every step of the run as loads at phases t f mod 1, for the history CSV
  * (same columns as qs_history.csv). */
@@ -305,14 +305,14 @@ int cmd_cfd(int argc, char **argv)
     ft_aero_model *m = NULL;
     ft_cycle_loads *L = NULL, *H = NULL;
     cJSON *extra = NULL;
-    ft_status st = cli_cfd_model_create(&c, &m, &err);
+    ft_status st = ft_study_cfd_model_create(&c, &m, &err);
     if (st == FT_OK)
         st = ft_cycle_loads_create(c.trim.samples, &L, &err);
     cli_signal_guard *sg = cli_catch_stop_signals();
     if (st == FT_OK)
         st = ft_aero_evaluate(m, &v, &c.flight, &c.kinematics, L, &err);
     cli_release_stop_signals(&sg);
-    const ft_cfd_run *run = cli_cfd_run_of(m);
+    const ft_cfd_run *run = ft_study_cfd_run_of(m);
     if (st == FT_OK && run)
         st = step_loads(&c, &v, run, &H, &err);
     if (st != FT_OK) {
