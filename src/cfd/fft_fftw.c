@@ -43,7 +43,7 @@ size_t ft_fft_field_doubles(const int n[3], const ft_ns_comm *comm)
     return 2u * ((size_t)n[0] / 2 + 1) * (size_t)n[1] * (size_t)n[2];
 }
 
-static unsigned planner_flags(ft_ns_fft_effort effort)
+unsigned ft_fft_planner_flags(ft_ns_fft_effort effort)
 {
     switch (effort) {
     case FT_NS_FFT_MEASURE:
@@ -56,27 +56,21 @@ static unsigned planner_flags(ft_ns_fft_effort effort)
     }
 }
 
-ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
-                        const ft_ns_comm *comm, ft_fft **out, ft_error *err)
+ft_status ft_fft_check_args(const int n[3], int threads, ft_error *err)
 {
-    *out = NULL;
     for (int a = 0; a < 3; a++)
         if (n[a] < 1)
             return ft_error_set(err, FT_EINVAL, "FFT grid size n[%d] = %d must be >= 1", a, n[a]);
     if (threads < 1)
         return ft_error_set(err, FT_EINVAL, "FFT threads = %d must be >= 1", threads);
-    ft_fft *f = calloc(1, sizeof *f);
-    if (!f)
-        return ft_error_set(err, FT_ENOMEM, "out of memory for the FFT layer");
-    ft_fft_layout *L = &f->layout;
-    memcpy(L->n, n, sizeof L->n);
-    ft_status st = FT_OK;
-    if (comm) {
-        if ((st = ft_fft_mpi_plan(f, comm, threads, planner_flags(effort), err)) != FT_OK)
-            ft_fft_destroy(&f);
-        *out = f;
-        return st;
-    }
+    return FT_OK;
+}
+
+void ft_fft_serial_layout(ft_fft_layout *L, const int n[3], int ny, size_t field_doubles)
+{
+    L->n[0] = n[0];
+    L->n[1] = ny;
+    L->n[2] = n[2];
     L->z0 = 0;
     L->nz_local = n[2];
     L->nkx = n[0] / 2 + 1;
@@ -85,10 +79,31 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
     L->mid_axis = 1;
     L->slow0 = 0;
     L->n_slow_local = n[2];
-    L->n_mid = n[1];
-    L->field_doubles = ft_fft_field_doubles(n, NULL);
+    L->n_mid = ny;
+    L->field_doubles = field_doubles;
     L->ranks = 1;
     L->rank = 0;
+}
+
+ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
+                        const ft_ns_comm *comm, ft_fft **out, ft_error *err)
+{
+    *out = NULL;
+    ft_status st = ft_fft_check_args(n, threads, err);
+    if (st != FT_OK)
+        return st;
+    ft_fft *f = calloc(1, sizeof *f);
+    if (!f)
+        return ft_error_set(err, FT_ENOMEM, "out of memory for the FFT layer");
+    ft_fft_layout *L = &f->layout;
+    memcpy(L->n, n, sizeof L->n);
+    if (comm) {
+        if ((st = ft_fft_mpi_plan(f, comm, threads, ft_fft_planner_flags(effort), err)) != FT_OK)
+            ft_fft_destroy(&f);
+        *out = f;
+        return st;
+    }
+    ft_fft_serial_layout(L, n, n[1], ft_fft_field_doubles(n, NULL));
 
     double *scratch = ft_fft_alloc_field(f);
     if (!scratch) {
@@ -103,7 +118,7 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
         goto cleanup;
     }
     fftw_plan_with_nthreads(threads);
-    unsigned flags = planner_flags(effort);
+    unsigned flags = ft_fft_planner_flags(effort);
     f->forward = fftw_plan_dft_r2c_3d(n[2], n[1], n[0], scratch, (fftw_complex *)scratch, flags);
     f->backward = fftw_plan_dft_c2r_3d(n[2], n[1], n[0], (fftw_complex *)scratch, scratch, flags);
     fftw_plan_with_nthreads(1);
@@ -127,6 +142,11 @@ void ft_fft_destroy(ft_fft **pf)
         fftw_destroy_plan(f->forward);
     if (f->backward)
         fftw_destroy_plan(f->backward);
+    if (f->y_dft)
+        fftw_destroy_plan(f->y_dft);
+    fftw_free(f->y_scratch);
+    free(f->y_sin);
+    free(f->y_cos);
     ft_fft_mpi_free(f->mpi);
     free(f);
     *pf = NULL;
@@ -151,10 +171,16 @@ void ft_fft_free_field(double *field)
         fftw_free(field);
 }
 
-void ft_fft_forward(ft_fft *f, double *field)
+void ft_fft_forward(ft_fft *f, double *field) { ft_fft_forward_parity(f, field, FT_FFT_EVEN); }
+
+void ft_fft_backward(ft_fft *f, double *field) { ft_fft_backward_parity(f, field, FT_FFT_EVEN); }
+
+void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
-    if (f->mpi)
+    if (f->layout.mirror)
+        ft_fft_mirror_forward(f, field, parity);
+    else if (f->mpi)
         ft_fft_mpi_forward(f, field);
     else
         fftw_execute_dft_r2c(f->forward, field, (fftw_complex *)field);
@@ -162,10 +188,12 @@ void ft_fft_forward(ft_fft *f, double *field)
     f->count++;
 }
 
-void ft_fft_backward(ft_fft *f, double *field)
+void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
-    if (f->mpi)
+    if (f->layout.mirror)
+        ft_fft_mirror_backward(f, field, parity);
+    else if (f->mpi)
         ft_fft_mpi_backward(f, field);
     else
         fftw_execute_dft_c2r(f->backward, (fftw_complex *)field, field);

@@ -19,9 +19,29 @@ struct ft_fft {
     ft_fft_layout layout;
     fftw_plan forward, backward;
     ft_fft_mpi *mpi;     /* NULL: serial backend                          */
+    /* mirror handles (fft_mirror.c): forward/backward are the (z, x)
+     * transforms of every y-plane; y_dft the length-ny/2 DFT along y of one
+     * z-slab in a scratch slab (one per thread), y_sin/y_cos sin, cos(π m/n) */
+    fftw_plan y_dft;
+    double *y_scratch, *y_sin, *y_cos;
+    int y_threads;
     long count;
     double seconds;
 };
+
+/* The arguments every backend checks first (FT_EINVAL). */
+ft_status ft_fft_check_args(const int n[3], int threads, ft_error *err);
+
+/* One rank's layout with FFTW's serial r2c order: z slow, y middle over
+ * ny planes (the grid's, or a half box's), x fastest. */
+void ft_fft_serial_layout(ft_fft_layout *L, const int n[3], int ny, size_t field_doubles);
+
+/* FFTW planner flags of an effort. */
+unsigned ft_fft_planner_flags(ft_ns_fft_effort effort);
+
+/* The mirror handle's transforms (fft_mirror.c). */
+void ft_fft_mirror_forward(ft_fft *f, double *field, ft_fft_parity parity);
+void ft_fft_mirror_backward(ft_fft *f, double *field, ft_fft_parity parity);
 
 #ifdef FT_HAVE_MPI
 
