@@ -7,6 +7,8 @@
 #ifndef FLAPTRIM_STATUS_H
 #define FLAPTRIM_STATUS_H
 
+#include <stdarg.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -72,6 +74,15 @@ ft_status ft_error_set_at(ft_error *err, ft_status code, const char *file, int l
                           const char *key, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
+/* ft_error_set_at with the arguments as a va_list, for functions that take
+ * their own printf-style format and pass it on. */
+ft_status ft_error_vset_at(ft_error *err, ft_status code, const char *file, int line,
+                           const char *key, const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 0)))
 #endif
     ;
 

@@ -101,13 +101,11 @@ static void fail(reader *r, ft_status code, const char *key, const char *fmt, ..
 {
     if (r->failed)
         return;
-    char body[FT_ERROR_MSG_LEN];
+    ft_case_where o = {r->path, r->line, NULL};
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
+    r->failed = ft_case_vreport(r->err, &o, code, key, fmt, ap);
     va_end(ap);
-    ft_case_where o = {r->path, r->line, NULL};
-    r->failed = ft_case_report(r->err, &o, code, key, "%s", body);
 }
 
 /* Read one physical line into r->text (without its end). A line ends at

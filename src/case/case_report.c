@@ -14,15 +14,22 @@
 ft_status ft_case_report(ft_error *err, const ft_case_where *o, ft_status code, const char *key,
                          const char *fmt, ...)
 {
-    if (!err)
-        return code;
-    char body[FT_ERROR_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
+    ft_status st = ft_case_vreport(err, o, code, key, fmt, ap);
     va_end(ap);
+    return st;
+}
+
+ft_status ft_case_vreport(ft_error *err, const ft_case_where *o, ft_status code, const char *key,
+                          const char *fmt, va_list ap)
+{
+    if (!err)
+        return code;
     if (!o->assignment)
-        return ft_error_set_at(err, code, o->file, o->line, key, "%s", body);
+        return ft_error_vset_at(err, code, o->file, o->line, key, fmt, ap);
+    char body[FT_ERROR_MSG_LEN];
+    vsnprintf(body, sizeof body, fmt, ap);
     ft_error_set(err, code, "--set %.200s: %.800s", o->assignment, body);
     snprintf(err->file, sizeof err->file, "--set");
     snprintf(err->key, sizeof err->key, "%s", key ? key : "");

@@ -7,6 +7,7 @@
 #ifndef FT_CASE_CASE_REPORT_H
 #define FT_CASE_CASE_REPORT_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 #include "case/case_keys.h"
@@ -32,6 +33,14 @@ ft_status ft_case_report(ft_error *err, const ft_case_where *o, ft_status code, 
                          const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* ft_case_report with the arguments as a va_list. */
+ft_status ft_case_vreport(ft_error *err, const ft_case_where *o, ft_status code, const char *key,
+                          const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 0)))
 #endif
     ;
 

@@ -9,12 +9,10 @@ ft_status ft_option_refuse(ft_status code, const char *who, const char *fields, 
 {
     if (!err)
         return code;
-    char body[FT_ERROR_MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
+    ft_error_vset_at(err, code, NULL, 0, who, fmt, ap); /* "WHO: message" */
     va_end(ap);
-    ft_error_set(err, code, "%s: %s", who, body);
     snprintf(err->key, sizeof err->key, "%s", fields);
     return code;
 }

@@ -77,6 +77,16 @@ ft_status ft_error_set(ft_error *err, ft_status code, const char *fmt, ...)
 ft_status ft_error_set_at(ft_error *err, ft_status code, const char *file, int line,
                           const char *key, const char *fmt, ...)
 {
+    va_list ap;
+    va_start(ap, fmt);
+    ft_status st = ft_error_vset_at(err, code, file, line, key, fmt, ap);
+    va_end(ap);
+    return st;
+}
+
+ft_status ft_error_vset_at(ft_error *err, ft_status code, const char *file, int line,
+                           const char *key, const char *fmt, va_list ap)
+{
     if (!err)
         return code;
     err->code = code;
@@ -84,10 +94,7 @@ ft_status ft_error_set_at(ft_error *err, ft_status code, const char *file, int l
     copy_string(err->key, sizeof err->key, key);
     err->line = line;
     char body[FT_ERROR_MSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
     char head[FT_ERROR_WHERE_LEN + FT_ERROR_KEY_LEN + 32] = "";
     if (file && file[0] && line > 0)
         snprintf(head, sizeof head, "%s:%d: ", file, line);
