@@ -11,15 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static char *dup_string(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 static void free_names(char **names, size_t n)
 {
     if (!names)
@@ -104,7 +95,7 @@ static ft_status copy_names(const char *path, size_t ncols, const char *const *n
     }
     char **copy = calloc(ncols, sizeof *copy);
     for (size_t i = 0; copy && i < ncols; i++) {
-        copy[i] = dup_string(names[i]);
+        copy[i] = ft_strdup(names[i]);
         if (!copy[i]) {
             free_names(copy, i);
             copy = NULL;
@@ -339,7 +330,7 @@ static ft_status parse_header(const csv_pos *pos, char *line, ft_csv_table *t, f
         ft_status st = check_header_cell(pos, t->names, i, name, err);
         if (st != FT_OK)
             return st;
-        t->names[i] = dup_string(name);
+        t->names[i] = ft_strdup(name);
         if (!t->names[i])
             return ft_error_set_at(err, FT_ENOMEM, pos->path, 0, NULL, "out of memory");
         t->ncols = i + 1; /* names[0..ncols) are the ones to free */

@@ -40,7 +40,7 @@ char *ft_strdup_printf(const char *fmt, ...)
     return s;
 }
 
-static char *dup_string(const char *s)
+char *ft_strdup(const char *s)
 {
     size_t n = strlen(s) + 1;
     char *d = malloc(n);
@@ -73,7 +73,7 @@ ft_status ft_mkdir_p(const char *path, ft_error *err)
 {
     if (!path || !path[0])
         return ft_error_set(err, FT_EINVAL, "ft_mkdir_p: empty directory path");
-    char *buf = dup_string(path);
+    char *buf = ft_strdup(path);
     if (!buf)
         return ft_error_set(err, FT_ENOMEM, "out of memory creating directory '%s'", path);
     ft_status st = FT_OK;
@@ -344,7 +344,7 @@ static ft_atomic_file *atomic_alloc(const char *path)
     if (!f)
         return NULL;
     size_t n = strlen(path) + 32;
-    f->path = dup_string(path);
+    f->path = ft_strdup(path);
     f->tmp = malloc(n);
     if (!f->path || !f->tmp) {
         atomic_free(f);
@@ -479,7 +479,7 @@ static ft_status atomic_close(ft_atomic_file *f, ft_error *err)
  * error. */
 static void sync_parent_dir(const char *path)
 {
-    char *dir = dup_string(path);
+    char *dir = ft_strdup(path);
     if (!dir)
         return;
     char *slash = strrchr(dir, '/');

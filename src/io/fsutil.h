@@ -21,6 +21,9 @@ typedef struct {
 
 ft_errno_text ft_describe_errno(int e);
 
+/* A copy of `s` in a new allocation (free() it); NULL when out of memory. */
+char *ft_strdup(const char *s);
+
 /* printf into a newly allocated string (free() it); NULL on failure. */
 char *ft_strdup_printf(const char *fmt, ...)
 #if defined(__GNUC__)
