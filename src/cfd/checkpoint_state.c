@@ -468,12 +468,7 @@ ft_status ft_ns_save_state(ft_ns_solver *s, const char *path, uint64_t case_hash
         st = ft_ckpt_writer_open(path, case_hash, &w, err);
     if ((st = ft_fft_agree(s->fft, st, err)) == FT_OK)
         st = ft_ns_state_write(s, w, err);
-    if (w) {
-        if (st == FT_OK)
-            st = ft_ckpt_writer_commit(&w, err);
-        else
-            ft_ckpt_writer_abort(&w);
-    }
+    st = ft_ckpt_writer_finish(&w, st, err);
     return ft_fft_agree(s->fft, st, err);
 }
 

@@ -140,12 +140,7 @@ ft_status ft_cfd_checkpoint_write(const char *path, uint64_t hash, ft_ns_solver 
         st = ft_ns_state_write(s, w, err);
     if (st == FT_OK && w)
         st = write_run(w, r, wall_seconds, fs, err);
-    if (w) {
-        if (st == FT_OK)
-            st = ft_ckpt_writer_commit(&w, err);
-        else
-            ft_ckpt_writer_abort(&w);
-    }
+    st = ft_ckpt_writer_finish(&w, st, err);
     return ft_fft_agree(s->fft, st, err);
 }
 

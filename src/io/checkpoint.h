@@ -122,6 +122,11 @@ ft_status ft_ckpt_writer_commit(ft_ckpt_writer **w, ft_error *err);
 /* Drop the temporary; nothing else changes. NULL or *NULL is accepted. */
 void ft_ckpt_writer_abort(ft_ckpt_writer **w);
 
+/* The end of a write: commit `*w` when `st` is FT_OK, else abort it; returns
+ * the commit's status, or `st`. NULL *w (a rank that writes nothing) is
+ * accepted and `st` returned. */
+ft_status ft_ckpt_writer_finish(ft_ckpt_writer **w, ft_status st, ft_error *err);
+
 /* ---- reading ------------------------------------------------------------ */
 
 typedef struct ft_ckpt_reader ft_ckpt_reader;

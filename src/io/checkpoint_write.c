@@ -530,3 +530,13 @@ ft_status ft_ckpt_writer_commit(ft_ckpt_writer **wp, ft_error *err)
     ft_h5_quiet_end(&q);
     return st;
 }
+
+ft_status ft_ckpt_writer_finish(ft_ckpt_writer **w, ft_status st, ft_error *err)
+{
+    if (!*w)
+        return st;
+    if (st == FT_OK)
+        return ft_ckpt_writer_commit(w, err);
+    ft_ckpt_writer_abort(w);
+    return st;
+}
