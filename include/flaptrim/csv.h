@@ -55,6 +55,12 @@ ft_status ft_csv_writer_finish_into(ft_csv_writer **w, ft_output_set *set, ft_er
 /* Drop the file; nothing appears at the path. NULL or *NULL is accepted. */
 void ft_csv_writer_abort(ft_csv_writer **w);
 
+/* The end of a write: ft_csv_writer_finish_into when `st` (the status of the
+ * rows) is FT_OK, else ft_csv_writer_abort; returns the finish's status, or
+ * `st`. */
+ft_status ft_csv_writer_end_into(ft_csv_writer **w, ft_output_set *set, ft_status st,
+                                 ft_error *err);
+
 /* ---- reader ------------------------------------------------------------- */
 
 /* A numeric table: `names[ncols]` and `values[nrows * ncols]`, row-major

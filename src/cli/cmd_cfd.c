@@ -92,10 +92,7 @@ static ft_status write_cycles(void *vctx, ft_output_set *set, const char *dir, f
         memcpy(row + 1, &run->cycle_mean[7 * i], 7 * sizeof *row);
         st = ft_csv_writer_row(w, row, err);
     }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     if (st == FT_OK)
         st = write_span(run, set, dir, mc->plots, mc->R, err);
     if (st == FT_OK)
@@ -136,10 +133,7 @@ static ft_status write_span(const ft_cfd_run *run, ft_output_set *set, const cha
                                 Sl[5], Qr[0], Qr[1], Ql[0], Ql[1]};
             st = ft_csv_writer_row(w, row, err);
         }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     if (st != FT_OK || !plots)
         return st;
     enum { MAXP = 16 };
@@ -208,10 +202,7 @@ static ft_status write_split(const ft_cfd_run *run, ft_output_set *set, const ch
     ft_status st = ft_csv_writer_open(path, NCOL, names, 0, &w, err);
     for (int k = 0; st == FT_OK && k < np; k++)
         st = ft_csv_writer_row(w, tab[k], err);
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     if (st != FT_OK || !plots)
         return st;
     double x[MAXP + 1], y[4][MAXP + 1];

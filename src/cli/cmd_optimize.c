@@ -62,10 +62,7 @@ static ft_status write_history(const ft_opt_options *o, const ft_opt_result *r, 
         ft_optimize_history_row(o, r, e, row);
         st = ft_csv_writer_row(w, row, err);
     }
-    if (st == FT_OK)
-        return ft_csv_writer_finish_into(&w, set, err);
-    ft_csv_writer_abort(&w);
-    return st;
+    return ft_csv_writer_end_into(&w, set, st, err);
 }
 
 /* optimize_history.png: power and the free keys (as fractions of their

@@ -50,10 +50,7 @@ static ft_status write_modes_csv(ft_output_set *set, const char *path, const ft_
             st = ft_csv_writer_row(w, row, err);
         }
     }
-    if (st == FT_OK)
-        return ft_csv_writer_finish_into(&w, set, err);
-    ft_csv_writer_abort(&w);
-    return st;
+    return ft_csv_writer_end_into(&w, set, st, err);
 }
 
 /* modes.png: per system, the eigenvector magnitude and phase of every mode

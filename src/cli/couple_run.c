@@ -112,10 +112,7 @@ static ft_status write_table(const ft_couple_result *r, const couple_ctx *cc,
             row[c++] = more[j];
         st = ft_csv_writer_row(w, row, err);
     }
-    if (st == FT_OK)
-        return ft_csv_writer_finish_into(&w, set, err);
-    ft_csv_writer_abort(&w);
-    return st;
+    return ft_csv_writer_end_into(&w, set, st, err);
 }
 
 static ft_status write_plots(const couple_ctx *cc, const ft_couple_result *r, ft_output_set *set,

@@ -96,9 +96,7 @@ int sweep_stability(const cli_args *a, const ft_case *c, const ft_sweep_range *r
             fprintf(stderr, "sweep: stability at %s = %g %s: %d longitudinal, %d lateral modes\n",
                     range->key, pts[i].value, range->unit, r->n_lon, r->n_lat);
     }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, &err);
-    ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, &err);
     if (st == FT_OK && c->output.plots && l[0].n + l[1].n > 0 &&
         !cli_path(path, dir, "root_locus.png")) {
         ft_plot_series s[2];

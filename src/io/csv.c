@@ -475,3 +475,12 @@ void ft_csv_table_free(ft_csv_table *table)
     free(table->values);
     memset(table, 0, sizeof *table);
 }
+
+ft_status ft_csv_writer_end_into(ft_csv_writer **w, ft_output_set *set, ft_status st,
+                                 ft_error *err)
+{
+    if (st == FT_OK)
+        return ft_csv_writer_finish_into(w, set, err);
+    ft_csv_writer_abort(w);
+    return st;
+}

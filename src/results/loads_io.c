@@ -136,10 +136,7 @@ ft_status ft_write_history_csv(ft_output_set *set, const char *path, const ft_cy
         fill_row(L, i, c);
         st = ft_csv_writer_row(w, c->row, err);
     }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     free(c);
     return st;
 }

@@ -75,10 +75,7 @@ static ft_status write_table(ft_output_set *set, const char *path, const ft_case
         ft_sweep_row(c, &pts[i], row);
         st = ft_csv_writer_row(w, row, err);
     }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     free(h);
     return st;
 }

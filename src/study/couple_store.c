@@ -222,10 +222,7 @@ static ft_status observe(void *vctx, const ft_couple_iteration *it, const ft_kin
         }
         st = ft_csv_writer_row(w, row, err);
     }
-    if (st == FT_OK)
-        st = ft_csv_writer_finish_into(&w, set, err);
-    else
-        ft_csv_writer_abort(&w);
+    st = ft_csv_writer_end_into(&w, set, st, err);
     /* the HF loads themselves and where the iteration began, bit for bit,
      * for --resume */
     cJSON *loads = hf_loads_json(hf);
