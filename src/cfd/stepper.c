@@ -27,6 +27,7 @@
 
 #include "cfd/omp.h"
 #include "cfd/parts.h"
+#include "cfd/projection.h"
 #include "cfd/rhs.h"
 #include "cfd/solver.h"
 
@@ -115,14 +116,7 @@ static inline void penalty_mode(const ft_ns_solver *s, int i, int jy, int kz, si
     }
     const double k[3] = {g->kd[0][i], g->kd[1][jy], g->kd[2][kz]};
     const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
-    if (k2 <= 0.0)
-        return;
-    double dr = (k[0] * re[0] + k[1] * re[1] + k[2] * re[2]) / k2;
-    double di = (k[0] * im[0] + k[1] * im[1] + k[2] * im[2]) / k2;
-    for (int c = 0; c < 3; c++) {
-        re[c] -= k[c] * dr;
-        im[c] -= k[c] * di;
-    }
+    ft_ns_project_mode(k, k2, re, im);
 }
 
 /* û ← û + P D δ̂ on every mode (the split scheme's penalization step,
