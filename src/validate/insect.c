@@ -116,6 +116,10 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
     co.fields_dir[0] = '\0';
     co.n_field_phases = 0;
     co.resume = 0;
+    /* the full box: the side-force check below tests that the solver keeps
+     * the mirror symmetry by itself; on the half box it is zero by
+     * construction (tests/cfd/test_cfd_symmetry.c compares the two) */
+    co.symmetry = FT_CFD_SYMMETRY_NONE;
     insect_progress ip;
     double work = (double)p.n * p.n * p.n * p.cycles * 550.0 * p.n / 48.0;
     ft_val_case_begin(&ip.vc, o, "insect", 1, work);
