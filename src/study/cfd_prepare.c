@@ -54,10 +54,12 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
                  line, (double)bytes / 1048576.0);
     if (cl.min_gap < o->clearance)
         ft_study_say(h, FT_STUDY_PROGRESS,
-                     "cfd: warning: the swept volume comes %.3g R from the sponge at the %s %c "
-                     "face, less than cfd.clearance = %.3g R: the loads may depend on the box "
+                     "cfd: warning: the swept volume %s %.3g R %s the sponge at the %s %c face, "
+                     "less than cfd.clearance = %.3g R: the loads may depend on the box "
                      "(docs/validation.md, \"Box independence\")",
-                     cl.min_gap, cl.min_side ? "high" : "low", "xyz"[cl.min_axis], o->clearance);
+                     cl.min_gap < 0.0 ? "reaches" : "comes", fabs(cl.min_gap),
+                     cl.min_gap < 0.0 ? "into" : "from", cl.min_side ? "high" : "low",
+                     "xyz"[cl.min_axis], o->clearance);
     if (ram > 0.0 && (double)bytes > 0.8 * ram)
         /* the grid keys, by where they were set */
         return ft_case_blame(c, FT_ERANGE,
