@@ -87,6 +87,14 @@ for f in cycles.csv span_loads.csv split_loads.csv; do
     echo "$f: $(cat "$TMP/cmp_$f")"
 done
 
+# couple and sweep --coupled on 2 ranks take ~8 min under the sanitizers
+# (497 s measured, most of the sanitized suite): the plain build runs them
+if [ "${FLAPTRIM_SANITIZED:-0}" = 1 ]; then
+    echo "couple and sweep --coupled on 2 ranks skipped under the sanitizers (the plain build runs them)"
+    finish
+    exit 0
+fi
+
 # couple on 2 ranks: rank 0 runs QS, trims and writes, the ranks share the
 # CFD; two iterations (the second from the first's delta) give the
 # one-process couple.csv and summary.json to the same 1e-11 (at 16^3 no
