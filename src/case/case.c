@@ -35,19 +35,6 @@ enum {
     WHY_CAP = 768
 };
 
-/* ---- defaults ------------------------------------------------------------- */
-
-/* The key table's defaults (case_keys.c), then the options no key sets from
- * the modules that own them. */
-void ft_case_default(ft_case *c)
-{
-    if (!c)
-        return;
-    ft_case_keys_defaults(c);
-    ft_cfd_options_default(&c->cfd);
-    ft_cfd_levels_options_default(&c->cfd_levels);
-}
-
 /* ---- reading: a line reader in front of inih ------------------------------- *
  * inih reads lines of at most ini_max_line (200) bytes and treats indented
  * lines as continuations of the previous value. Our reader hands it one
