@@ -253,8 +253,12 @@ static void test_penalization_rules(void **state)
             /* limit = exact (1 + E): the grid error goes, the penalization stays */
             assert_true(rel_diff(lift->value, L_exact * 1.05, 0.0) < 1e-9);
         } else {
-            /* orders 1 and 1/2 mixed: extrapolated, not exact */
-            assert_true(isfinite(lift->value));
+            /* errors of order 1 (grid) and 1/2 (√C_η ∝ √Δx) of one sign:
+             * with r = 2 the ratio of successive differences is a weighted
+             * mean of 2^1 and 2^(1/2), so the observed order lies strictly
+             * between 1/2 and 1, inside the band: an extrapolation */
+            assert_int_equal(lift->status, FT_RICH_THREE_GRID);
+            assert_true(lift->order > 0.5 && lift->order < 1.0);
         }
         run_free(&rs);
     }
