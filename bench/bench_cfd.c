@@ -1,7 +1,7 @@
 /* bench_cfd: cost of a Navier–Stokes time step, against the FFTs it does.
  *
  *   bench_cfd [n=64] [threads=1] [steps=10] [parts=insect|none] [plan=measure|estimate]
- *             [fft=serial|mpi] [scheme=ab2|ab2_split]
+ *             [fft=serial|mpi] [scheme=ab2|ab2_split|rk3_split]
  *   mpiexec -n RANKS bench_cfd ...     (built with FLAPTRIM_MPI)
  *
  * An n³ grid in a box of 4 (wing length R = 1), viscosity of Re = 100,
@@ -108,10 +108,13 @@ int main(int argc, char **argv)
     int insect = !(argc > 4 && strcmp(argv[4], "none") == 0);
     int measure = !(argc > 5 && strcmp(argv[5], "estimate") == 0);
     int mpi_backend = ranks > 1 || (argc > 6 && strcmp(argv[6], "mpi") == 0);
-    int split = argc > 7 && strcmp(argv[7], "ab2_split") == 0;
+    ft_ns_scheme scheme = FT_NS_SCHEME_AB2;
+    for (int k = 0; argc > 7 && k < FT_NS_SCHEME_COUNT; k++)
+        if (strcmp(argv[7], ft_ns_scheme_name((ft_ns_scheme)k)) == 0)
+            scheme = (ft_ns_scheme)k;
     if (n < 8 || threads < 1 || steps < 1) {
         fprintf(stderr, "usage: bench_cfd [n>=8] [threads>=1] [steps>=1] [insect|none] "
-                        "[measure|estimate] [serial|mpi] [ab2|ab2_split]\n");
+                        "[measure|estimate] [serial|mpi] [ab2|ab2_split|rk3_split]\n");
         return finish(2);
     }
 #ifndef FT_BENCH_MPI
@@ -132,7 +135,7 @@ int main(int argc, char **argv)
     o.c_eta = fmax(1e-3, 0.04 * dx * dx / o.nu);
     o.c_sponge = 0.1;
     o.cfl = 0.2;
-    o.scheme = split ? FT_NS_SCHEME_AB2_SPLIT : FT_NS_SCHEME_AB2;
+    o.scheme = scheme;
     o.impose_mean_flow = 1;
     o.mean_flow[0] = 0.3;
     o.threads = threads;

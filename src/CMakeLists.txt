@@ -15,7 +15,7 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
   io/checkpoint_write.c io/checkpoint_read.c
   io/airloads_file.c)
 set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/rhs.c cfd/projection.c cfd/sponge.c
-  cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
+  cfd/stepper.c cfd/stepper_strang.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 # results: the files and JSON documents of the commands (loads histories,

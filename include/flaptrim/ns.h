@@ -91,14 +91,21 @@ const char *ft_ns_fft_effort_name(ft_ns_fft_effort e);
  *             u ← u_s + (u − u_s) e^{−χΔt/C_η}, at the start of every
  *             step, then projected with the step: Δt is not bounded by C_η
  *             (first order in Δt; three more transforms and three more
- *             fields). */
+ *             fields).
+ *  RK3_SPLIT  Strang splitting: the same exact pointwise penalization,
+ *             projected, over half a step on each side of a step of the
+ *             rest by the low-storage Runge–Kutta 3 with the viscous
+ *             integrating factor (docs/theory.md §10.4); the two halves
+ *             at one time are taken as one sub-stepped relaxation at the
+ *             start of a step. Δt is not bounded by C_η. */
 typedef enum {
     FT_NS_SCHEME_AB2 = 0,
     FT_NS_SCHEME_AB2_SPLIT,
+    FT_NS_SCHEME_RK3_SPLIT,
     FT_NS_SCHEME_COUNT
 } ft_ns_scheme;
 
-/* "ab2", "ab2_split" (NULL for anything else). */
+/* "ab2", "ab2_split", "rk3_split" (NULL for anything else). */
 const char *ft_ns_scheme_name(ft_ns_scheme s);
 
 /* An MPI communicator behind a typed handle, so that this header needs no

@@ -392,9 +392,11 @@ static const ft_case_key table[] = {
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.c_eta), RANGE(0.0, 1.0, FT_LO_OPEN)},
     {INFO("cfd", "cfl", "-", "0.1", "0.2", "(0, 1]", "CFL number of the time step."),
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.cfl), RANGE(0.0, 1.0, FT_LO_OPEN)},
-    {INFO("cfd", "scheme", "", "ab2_split", "ab2", "ab2|ab2_split",
+    {INFO("cfd", "scheme", "", "ab2_split", "ab2", "ab2|ab2_split|rk3_split",
           "Time scheme: ab2 keeps the penalization explicit (dt <= 0.9 c_eta); ab2_split "
-          "integrates it exactly, so dt is set by the CFL alone (docs/theory.md 10.4)."),
+          "integrates it exactly, so dt is set by the CFL alone (first order); rk3_split "
+          "splits it symmetrically around an RK3 step (second order, stable to CFL 0.6; "
+          "docs/theory.md 10.4)."),
      ENUM(scheme, FT_NS_SCHEME_COUNT), CASE_FIELD(cfd.scheme)},
     {INFO("cfd", "symmetry", "", "none", "auto", "auto|none",
           "auto: a case mirror-symmetric about the body x-z plane (no turn, no sideslip, equal "

@@ -22,8 +22,8 @@ static void velocity_and_vorticity_hat(ft_ns_solver *s, double *const src[3])
  * compose exactly instead of overshooting):
  *   u ← u_s,p + (u − u_s,p) e^{−χ_p Δt/C_η},   δ = u_after − u.
  * Returns 0 (and *xa >= *xb) when no part covers the row. */
-static int penalty_row(const ft_ns_solver *s, int k, int j, size_t row, double pen_dt,
-                       double *pen, int *xa, int *xb)
+int ft_ns_penalty_row(const ft_ns_solver *s, int k, int j, size_t row, double pen_dt,
+                      double *pen, int *xa, int *xb)
 {
     const int nx = s->layout->n[0];
     *xa = nx;
@@ -99,7 +99,7 @@ static void nonlinear_pass(ft_ns_solver *s, double pen_dt, double umax[3], doubl
             double *pen = s->pen_rows + (size_t)ft_omp_thread() * 3 * nx;
             int xa = 0, xb = 0;
             int penalized =
-                s->nparts > 0 && pen_dt != 0.0 && penalty_row(s, k, j, row, pen_dt, pen, &xa, &xb);
+                s->nparts > 0 && pen_dt != 0.0 && ft_ns_penalty_row(s, k, j, row, pen_dt, pen, &xa, &xb);
             if (pen_dt > 0.0) {
                 for (int c = 0; c < 3; c++) {
                     double *d = s->pen[c] + row;
@@ -178,13 +178,13 @@ ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_
         ft_fft_backward_parity(s->fft, s->work1[c], ft_ns_polar(c)); /* u */
         ft_fft_backward_parity(s->fft, s->work2[c], ft_ns_axial(c)); /* ω */
     }
-    return ft_ns_parts_update(s, t, err);
+    return t == FT_NS_NO_MASKS ? FT_OK : ft_ns_parts_update(s, t, err);
 }
 
 ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double pen_dt,
                              ft_error *err)
 {
-    if (s->nparts > 0)
+    if (s->nparts > 0 && want_loads >= 0)
         ft_ns_forces_compute(s, t, s->work1, want_loads, pen_dt > 0.0 ? pen_dt : 0.0);
     double usum;
     nonlinear_pass(s, s->nparts > 0 ? pen_dt : 0.0, s->umax, &usum);

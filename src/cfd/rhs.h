@@ -38,9 +38,21 @@ ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, double *const src[3], 
  * increment δ goes to s->pen (its FFT, unnormalised) instead of N̂, with
  * the loads taken from it (forces.h). Collective. */
 #define FT_NS_PEN_EXPLICIT (-1.0)
+/* The fluid part alone (RK3_SPLIT's stages, which carry no penalty):
+ * prepare at t = FT_NS_NO_MASKS leaves the masks as they are, and
+ * complete with want_loads < 0 and pen_dt = 0 neither records the mask
+ * history nor computes loads. */
+#define FT_NS_NO_MASKS (-HUGE_VAL)
 ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_error *err);
 ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double pen_dt,
                              ft_error *err);
+
+/* The penalty on the stretch [*xa, *xb) of the physical row (k, j) that
+ * the parts cover (rhs.c: the explicit rate with pen_dt < 0, the exact
+ * increment δ over pen_dt > 0 from the physical u in work1) into
+ * pen[c n[0] + i]; 0 when no part covers the row. */
+int ft_ns_penalty_row(const ft_ns_solver *s, int k, int j, size_t row, double pen_dt,
+                      double *pen, int *xa, int *xb);
 
 /* What ft_ns_rhs_mode reads, copied into a local value so that the
  * compiler need not reload it after every store into a field. */

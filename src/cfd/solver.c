@@ -52,6 +52,8 @@ const char *ft_ns_scheme_name(ft_ns_scheme sc)
         return "ab2";
     case FT_NS_SCHEME_AB2_SPLIT:
         return "ab2_split";
+    case FT_NS_SCHEME_RK3_SPLIT:
+        return "rk3_split";
     default:
         return NULL;
     }
@@ -170,8 +172,8 @@ enum { FIELDS = 12, AXIS_TABLES = 5 };
 /* Bytes held by the fields of a solver with these (checked) options. */
 static size_t field_bytes(const ft_ns_options *opt)
 {
-    /* AB2_SPLIT keeps the penalization increment in three more fields. */
-    size_t fields = FIELDS + (opt->scheme == FT_NS_SCHEME_AB2_SPLIT ? 3 : 0);
+    /* The split schemes keep the penalization increment in three more fields. */
+    size_t fields = FIELDS + (opt->scheme != FT_NS_SCHEME_AB2 ? 3 : 0);
     size_t doubles = opt->mirror_y ? ft_fft_field_doubles_mirror(opt->n)
                                    : ft_fft_field_doubles(opt->n, opt->comm);
     return fields * doubles * sizeof(double);
@@ -241,10 +243,10 @@ ft_status ft_ns_create(const ft_ns_options *opt, ft_ns_solver **out, ft_error *e
         s->nprev[c] = ft_fft_alloc_field(s->fft);
         s->work1[c] = ft_fft_alloc_field(s->fft);
         s->work2[c] = ft_fft_alloc_field(s->fft);
-        if (opt->scheme == FT_NS_SCHEME_AB2_SPLIT)
+        if (opt->scheme != FT_NS_SCHEME_AB2)
             s->pen[c] = ft_fft_alloc_field(s->fft);
         if (!s->uhat[c] || !s->nprev[c] || !s->work1[c] || !s->work2[c] ||
-            (opt->scheme == FT_NS_SCHEME_AB2_SPLIT && !s->pen[c]))
+            (opt->scheme != FT_NS_SCHEME_AB2 && !s->pen[c]))
             st = ft_error_set(err, FT_ENOMEM, "cfd: out of memory for the fields (%.1f MiB)",
                               need / 1048576.0);
     }

@@ -54,6 +54,7 @@ typedef struct {
     double hist_momentum[3][3];
     double hist_angular[3][3];
     ft_ns_loads loads;
+    double impulse[6];   /* RK3_SPLIT: force, moment impulse of one relaxation */
 } ft_ns_part;
 
 struct ft_ns_solver {

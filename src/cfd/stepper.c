@@ -30,6 +30,7 @@
 #include "cfd/projection.h"
 #include "cfd/rhs.h"
 #include "cfd/solver.h"
+#include "cfd/stepper.h"
 
 /* Integrating factor of mode (i, jy, kz) for the Δt of grid->decay. */
 static inline double decay(const ft_ns_grid *g, int i, int jy, int kz)
@@ -48,8 +49,8 @@ static double cfl_rate(const ft_ns_solver *s, const double umax[3])
 
 /* The step Δt from the max |u| in umax (AB2: the last right-hand side's,
  * s->umax; AB2_SPLIT: the CFL basis of split_step). */
-static ft_status choose_dt(const ft_ns_solver *s, const double umax[3], double dt_cap,
-                           double *dt_out, double *cfl_out, ft_error *err)
+ft_status ft_ns_choose_dt(const ft_ns_solver *s, const double umax[3], double dt_cap,
+                          double *dt_out, double *cfl_out, ft_error *err)
 {
     const ft_ns_options *o = &s->opt;
     const double rate = cfl_rate(s, umax); /* max_a max|u_a| / Δx_a */
@@ -265,7 +266,7 @@ static ft_status split_step(ft_ns_solver *s, double dt_cap, double *dt_out, doub
     for (int a = 0; a < 3; a++)
         basis[a] = fmax(basis[a], s->umax_step[a]);
     double dt = 0.0, cfl = 0.0;
-    if ((st = choose_dt(s, basis, dt_cap, &dt, &cfl, err)) != FT_OK)
+    if ((st = ft_ns_choose_dt(s, basis, dt_cap, &dt, &cfl, err)) != FT_OK)
         return st;
     if ((st = ft_ns_rhs_complete(s, s->t, 1, dt, err)) != FT_OK)
         return st;
@@ -305,10 +306,12 @@ ft_status ft_ns_step(ft_ns_solver *s, double dt_cap, ft_error *err)
     ft_status st = FT_OK;
     if (s->opt.scheme == FT_NS_SCHEME_AB2_SPLIT) {
         st = split_step(s, dt_cap, &dt, &cfl, err);
+    } else if (s->opt.scheme == FT_NS_SCHEME_RK3_SPLIT) {
+        st = ft_ns_strang_step(s, dt_cap, &dt, &cfl, err);
     } else {
         st = ft_ns_rhs_transforms(s, s->t, s->uhat, 1, err);
         if (st == FT_OK)
-            st = choose_dt(s, s->umax, dt_cap, &dt, &cfl, err);
+            st = ft_ns_choose_dt(s, s->umax, dt_cap, &dt, &cfl, err);
         if (st == FT_OK) {
             ft_ns_grid_set_decay(&s->grid, dt);
             if (s->have_prev) {

@@ -1,15 +1,17 @@
-/* The split time scheme (FT_NS_SCHEME_AB2_SPLIT, docs/theory.md §10.4):
+/* The split time schemes (FT_NS_SCHEME_AB2_SPLIT, FT_NS_SCHEME_RK3_SPLIT,
+ * docs/theory.md §10.4):
  *  - exact penalization: fluid inside a body that fills the whole box and
  *    moves at a constant velocity relaxes as u_s + (u0 − u_s) e^{−t/C_η}
  *    to round-off at Δt = 5 C_η (where the explicit AB2 is refused), and
  *    the penalty force times Δt adds up to the momentum the fluid lost;
- *  - time convergence: loads of a moving, turning ellipsoid over a Δt
- *    sequence converge at the scheme's order, 1 (the penalization is a
- *    Lie split step; the products of the step use the penalized velocity
- *    with the vorticity before it);
+ *  - time convergence: AB2_SPLIT's velocity of a moving, turning
+ *    ellipsoid over a Δt sequence converges at the scheme's order, 1 (the
+ *    penalization is a Lie split step; the products of the step use the
+ *    penalized velocity with the vorticity before it); RK3_SPLIT's loads
+ *    on an ellipsoid in an accelerating stream at order 2 (Strang);
  *  - a checkpoint written mid-run and restored gives the uninterrupted
- *    run's loads and velocity bit for bit (1 and 2 threads), and a
- *    checkpoint of one scheme is refused by a solver of the other. */
+ *    run's loads and velocity bit for bit (1 and 2 threads, both
+ *    schemes), and a checkpoint of a split scheme is refused by AB2. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <setjmp.h>
@@ -60,11 +62,14 @@ static void mean_velocity(ft_ns_solver *s, int n, double m[3])
 
 /* A body larger than the box (χ = 1 at every point) moving at v: the
  * flow stays uniform (u × ω = 0, nothing to project), so the split step is
- * the only change and u − v must shrink by e^{−Δt/C_η} per step exactly.
- * Tolerance 1e-13 of |u0 − v|: a few ε per step over 10 steps. */
-static void test_exact_penalization(void **state)
+ * the only change and u − v must shrink by e^{−τ/C_η} per step exactly:
+ * τ = Δt with AB2_SPLIT; with RK3_SPLIT the relaxation at the start of
+ * step n spans τ = Δt/2 at the first step and Δt after (Strang: half
+ * steps on either side), and its Richardson combination 2 R_4 − R_2 is
+ * exact here (both branches relax a uniform field exactly). Tolerance
+ * 1e-13 of |u0 − v|: a few ε per step over 10 steps. */
+static void exact_penalization(ft_ns_scheme scheme)
 {
-    (void)state;
     const int n = 8;
     const double c_eta = 1e-3, dt = 5e-3; /* Δt/C_η = 5 */
     ft_ns_options o;
@@ -74,7 +79,7 @@ static void test_exact_penalization(void **state)
     o.nu = 0.01;
     o.c_eta = c_eta;
     o.dt_fixed = dt;
-    o.scheme = FT_NS_SCHEME_AB2_SPLIT;
+    o.scheme = scheme;
     ft_ns_solver *s = NULL;
     ft_error err;
     assert_int_equal(ft_ns_create(&o, &s, &err), FT_OK);
@@ -89,7 +94,8 @@ static void test_exact_penalization(void **state)
     assert_int_equal(ft_ns_add_ellipsoid(s, &e, NULL, &err), FT_OK);
     assert_int_equal(ft_ns_set_velocity(s, uniform, (void *)u0, &err), FT_OK);
     const double volume = pow(2.0 * M_PI, 3);
-    double impulse[3] = {0, 0, 0}, worst = 0.0, worst_f = 0.0;
+    double impulse[3] = {0, 0, 0}, worst = 0.0, worst_f = 0.0, relaxed = 0.0;
+    const int strang = scheme == FT_NS_SCHEME_RK3_SPLIT;
     for (int step = 1; step <= 10; step++) {
         if (ft_ns_step(s, 0.0, &err) != FT_OK)
             fail_msg("step %d: %s", step, err.message);
@@ -97,19 +103,21 @@ static void test_exact_penalization(void **state)
         assert_int_equal(ft_ns_part_loads(s, 0, &l, &err), FT_OK);
         double m[3];
         mean_velocity(s, n, m);
-        const double decay = exp(-step * dt / c_eta);
+        const double tau = strang && step == 1 ? 0.5 * dt : dt;
+        relaxed += tau;
+        const double decay = exp(-relaxed / c_eta);
         for (int a = 0; a < 3; a++) {
             double exact = v[a] + (u0[a] - v[a]) * decay;
             worst = fmax(worst, fabs(m[a] - exact) / fabs(u0[a] - v[a]));
             /* the force of the fluid on the body is the momentum the
              * fluid lost: F Δt summed = V (u0 − u) */
-            impulse[a] += l.force_penal[a] * dt;
+            impulse[a] += l.force_penal[a] * tau;
             worst_f = fmax(worst_f, fabs(impulse[a] - volume * (u0[a] - m[a])) /
                                         (volume * fabs(u0[a] - v[a])));
         }
     }
-    print_message("split: uniform relaxation at dt = 5 C_eta: worst error %.2g, impulse %.2g\n",
-                  worst, worst_f);
+    print_message("%s: uniform relaxation at dt = 5 C_eta: worst error %.2g, impulse %.2g\n",
+                  ft_ns_scheme_name(scheme), worst, worst_f);
     assert_true(worst < 1e-13);
     assert_true(worst_f < 1e-13);
     ft_ns_destroy(&s);
@@ -120,6 +128,13 @@ static void test_exact_penalization(void **state)
     assert_int_equal(ft_ns_add_ellipsoid(s, &e, NULL, &err), FT_OK);
     assert_int_equal(ft_ns_step(s, 0.0, &err), FT_ERANGE);
     ft_ns_destroy(&s);
+}
+
+static void test_exact_penalization(void **state)
+{
+    (void)state;
+    exact_penalization(FT_NS_SCHEME_AB2_SPLIT);
+    exact_penalization(FT_NS_SCHEME_RK3_SPLIT);
 }
 
 /* A moving, turning ellipsoid in a 16³ box: an insect-like state. */
@@ -197,6 +212,97 @@ static void test_time_order(void **state)
     assert_true(fabs(p2 - 1.0) < 0.3);
 }
 
+/* The free stream of the order test: u_∞ = (0.3, 0, 0.1) (t/0.128)², which
+ * starts from rest with zero acceleration, so the flow past a body at rest
+ * starts in the state the penalized equations hold (u = 0 everywhere) and
+ * stays smooth in t: no initial layer of duration C_η, whose splitting
+ * error would take the order below the scheme's. */
+static void accelerating(void *ctx, double t, double u[3])
+{
+    (void)ctx;
+    const double r = t / 0.128;
+    u[0] = 0.3 * r * r;
+    u[1] = 0.0;
+    u[2] = 0.1 * r * r;
+}
+
+/* RK3_SPLIT: loads (force and moment, 6 values) on an ellipsoid at rest,
+ * turned about y, in that stream at t_load with a constant step: advance
+ * to t_load, then one step, whose relaxation at t_load gives them. */
+static void loads_at(int n, double dt, double t_load, double out[6])
+{
+    ft_ns_options o;
+    ft_ns_options_default(&o);
+    for (int a = 0; a < 3; a++)
+        o.n[a] = n;
+    o.nu = 0.05;
+    o.c_eta = 2e-3;
+    o.dt_fixed = dt;
+    o.sponge_thickness[0] = 0.6;
+    o.c_sponge = 0.1;
+    o.impose_mean_flow = 1;
+    o.mean_flow_fn = accelerating;
+    o.scheme = FT_NS_SCHEME_RK3_SPLIT;
+    ft_ns_solver *s = NULL;
+    ft_error err;
+    if (ft_ns_create(&o, &s, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    ft_ns_ellipsoid e;
+    memset(&e, 0, sizeof e);
+    e.center[0] = 2.5, e.center[1] = 3.0, e.center[2] = 3.3;
+    e.semi_axes[0] = 1.2, e.semi_axes[1] = 0.6, e.semi_axes[2] = 0.5;
+    const double ca = cos(0.3), sa = sin(0.3); /* turned by 0.3 rad about y */
+    e.axes[0][0] = ca, e.axes[0][2] = -sa;
+    e.axes[1][1] = 1.0;
+    e.axes[2][0] = sa, e.axes[2][2] = ca;
+    if (ft_ns_add_ellipsoid(s, &e, NULL, &err) != FT_OK ||
+        ft_ns_advance(s, t_load, 0, NULL, &err) != FT_OK || ft_ns_step(s, 0.0, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    ft_ns_loads l;
+    assert_int_equal(ft_ns_part_loads(s, 0, &l, &err), FT_OK);
+    assert_true(fabs(l.t - t_load) < 1e-12);
+    for (int c = 0; c < 3; c++) {
+        out[c] = l.force[c];
+        out[3 + c] = l.moment[c];
+    }
+    ft_ns_destroy(&s);
+}
+
+/* RK3_SPLIT's time order: the loads at t = 0.128 for Δt = 16, 8, 4 × 10⁻³
+ * (8, 4, 2 C_η: the stiff range the scheme is for) against a reference at
+ * Δt = 1.25·10⁻⁴ (the answer as Δt → 0 with this C_η; at order 2 its own
+ * error is 1/1000 of the smallest step's). Errors e = |F − F_ref| +
+ * |M − M_ref|, observed orders log2(e(2Δt)/e(Δt)). Expected 2: Strang
+ * splitting of two second-order parts (the relaxation's Richardson
+ * combination second order, RK3 third). Asserted within 0.3 of 2: the
+ * orders approach 2 from below in this pre-asymptotic range (1.81, 1.90
+ * measured; 1.95, 1.99 at Δt = 2, 1 × 10⁻³), and 0.3 still rejects the
+ * first-order lag of a mean given back after R instead of in it (1.61,
+ * 1.57), let alone AB2_SPLIT's order 1. */
+static void test_time_order_rk3(void **state)
+{
+    (void)state;
+    const int n = 16;
+    const double t_load = 0.128, dts[3] = {16e-3, 8e-3, 4e-3};
+    double ref[6], e[3];
+    loads_at(n, 1.25e-4, t_load, ref);
+    for (int i = 0; i < 3; i++) {
+        double l[6], f = 0.0, m = 0.0;
+        loads_at(n, dts[i], t_load, l);
+        for (int c = 0; c < 3; c++) {
+            f += (l[c] - ref[c]) * (l[c] - ref[c]);
+            m += (l[3 + c] - ref[3 + c]) * (l[3 + c] - ref[3 + c]);
+        }
+        e[i] = sqrt(f) + sqrt(m);
+    }
+    const double p1 = log2(e[0] / e[1]), p2 = log2(e[1] / e[2]);
+    print_message("rk3_split: load errors %.3g %.3g %.3g (|F_ref| = %.3g): orders %.2f %.2f\n",
+                  e[0], e[1], e[2], sqrt(ref[0] * ref[0] + ref[1] * ref[1] + ref[2] * ref[2]),
+                  p1, p2);
+    assert_true(fabs(p1 - 2.0) < 0.3);
+    assert_true(fabs(p2 - 2.0) < 0.3);
+}
+
 static void run(ft_ns_solver *s, int from, int to, ft_ns_loads *hist)
 {
     ft_error err;
@@ -207,23 +313,25 @@ static void run(ft_ns_solver *s, int from, int to, ft_ns_loads *hist)
     }
 }
 
-/* Straight against saved at step 10 and restored, 1 and 2 threads: ==. */
-static void restart(int threads)
+/* Straight against saved at step 10 and restored, 1 and 2 threads: ==
+ * (RK3_SPLIT: the relaxation span τ needs Δt_{n−1}, and the CFL basis
+ * max|u| of the last first stage, both in the checkpoint). */
+static void restart(int threads, ft_ns_scheme scheme)
 {
     enum { STEPS = 20, HALF = 10 };
     const int n = 16;
     ft_error err;
     assert_int_equal(ft_mkdir_p(SCRATCH, &err), FT_OK);
     char path[512];
-    snprintf(path, sizeof path, "%s/split%d.h5", SCRATCH, threads);
+    snprintf(path, sizeof path, "%s/%s%d.h5", SCRATCH, ft_ns_scheme_name(scheme), threads);
     ft_ns_loads a[STEPS], c[STEPS];
-    ft_ns_solver *sa = moving_body(n, FT_NS_SCHEME_AB2_SPLIT, 0.0, threads);
+    ft_ns_solver *sa = moving_body(n, scheme, 0.0, threads);
     run(sa, 0, STEPS, a);
-    ft_ns_solver *sb = moving_body(n, FT_NS_SCHEME_AB2_SPLIT, 0.0, threads);
+    ft_ns_solver *sb = moving_body(n, scheme, 0.0, threads);
     run(sb, 0, HALF, c);
     assert_int_equal(ft_ns_save_state(sb, path, 7, &err), FT_OK);
     ft_ns_destroy(&sb);
-    ft_ns_solver *sc = moving_body(n, FT_NS_SCHEME_AB2_SPLIT, 0.0, threads);
+    ft_ns_solver *sc = moving_body(n, scheme, 0.0, threads);
     if (ft_ns_load_state(sc, path, 7, &err) != FT_OK)
         fail_msg("%s", err.message);
     run(sc, HALF, STEPS, c);
@@ -239,19 +347,19 @@ static void restart(int threads)
     assert_int_equal(ft_ns_get_velocity(sa, va, NULL, &err), FT_OK);
     assert_int_equal(ft_ns_get_velocity(sc, vc, NULL, &err), FT_OK);
     long du = cfd_doubles_differ(ua, ua + 3 * np, 3 * np);
-    print_message("split, %d threads: restored run: %ld load values, %ld velocity values differ\n",
-                  threads, differ, du);
+    print_message("%s, %d threads: restored run: %ld load values, %ld velocity values differ\n",
+                  ft_ns_scheme_name(scheme), threads, differ, du);
     assert_int_equal(differ, 0);
     assert_int_equal(du, 0);
     free(ua);
     ft_ns_destroy(&sa);
 
-    /* the AB2 solver refuses the split scheme's checkpoint, naming both */
+    /* the AB2 solver refuses a split scheme's checkpoint, naming both */
     ft_ns_solver *sd = moving_body(n, FT_NS_SCHEME_AB2, 0.0, threads);
     ft_error_clear(&err);
     assert_int_equal(ft_ns_load_state(sd, path, 7, &err), FT_EINVAL);
     print_message("refused: %s\n", err.message);
-    assert_non_null(strstr(err.message, "ab2_split"));
+    assert_non_null(strstr(err.message, ft_ns_scheme_name(scheme)));
     ft_ns_destroy(&sd);
     ft_ns_destroy(&sc);
 }
@@ -259,8 +367,10 @@ static void restart(int threads)
 static void test_restart(void **state)
 {
     (void)state;
-    restart(1);
-    restart(2);
+    restart(1, FT_NS_SCHEME_AB2_SPLIT);
+    restart(2, FT_NS_SCHEME_AB2_SPLIT);
+    restart(1, FT_NS_SCHEME_RK3_SPLIT);
+    restart(2, FT_NS_SCHEME_RK3_SPLIT);
 }
 
 int main(void)
@@ -268,6 +378,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exact_penalization),
         cmocka_unit_test(test_time_order),
+        cmocka_unit_test(test_time_order_rk3),
         cmocka_unit_test(test_restart),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

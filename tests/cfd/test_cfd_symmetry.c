@@ -359,15 +359,15 @@ static void fields_agree(ft_ns_solver *full, ft_ns_solver *half)
  * reversed), and so do the energy and the time step. The two solve the
  * same discrete equations on the symmetric fields, so they differ by
  * round-off only, grown through 40 nonlinear steps: measured <= 6e-15 of
- * the peak load (both schemes); bound 1e-11, which any wrong weight,
+ * the peak load (all schemes); bound 1e-11, which any wrong weight,
  * parity or sign (>= 1e-4 here) fails. */
 static void test_half_box_matches_full_box(void **state)
 {
     (void)state;
     fixture fx;
     assert_int_equal(fixture_baseline(&fx), 0);
-    for (int sc = 0; sc < 2; sc++) {
-        ft_ns_scheme scheme = sc ? FT_NS_SCHEME_AB2_SPLIT : FT_NS_SCHEME_AB2;
+    for (int sc = 0; sc < FT_NS_SCHEME_COUNT; sc++) {
+        ft_ns_scheme scheme = (ft_ns_scheme)sc;
         sym_run full, half;
         sym_make(&full, &fx, 24, 0, scheme);
         sym_make(&half, &fx, 24, 1, scheme);
