@@ -489,6 +489,57 @@ static void test_model_resume(void **state)
     cfd_model_run_free(&R);
 }
 
+/* The same through the model with [cfd] scheme = rk3_split: a run stopped
+ * three quarters through (the stop writes a checkpoint mid-cycle) and
+ * resumed equals the uninterrupted one bit for bit. */
+static void test_model_resume_rk3_split(void **state)
+{
+    (void)state;
+    char dir[512];
+    scratch(dir, sizeof dir, "");
+    static const char *const tags[] = {"ru", "ri"};
+    for (int t = 0; t < 2; t++) {
+        char p[700];
+        snprintf(p, sizeof p, "%s/%s_fields", SCRATCH, tags[t]);
+        rm_rf(p);
+        snprintf(p, sizeof p, "%s/%s.h5", SCRATCH, tags[t]);
+        unlink(p);
+        snprintf(p, sizeof p, "%s/%s.h5.prev", SCRATCH, tags[t]);
+        unlink(p);
+    }
+    ft_error err;
+    cfd_probe pu = {0, 0, ""}, pi = {0, 0, ""}, pr = {0, 0, ""};
+    ft_cfd_options ou = model_options("ru", &pu);
+    ou.scheme = FT_NS_SCHEME_RK3_SPLIT;
+    ou.n_field_phases = 0;
+    cfd_model_run U, I, R;
+    if (run_model(&ou, &U, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    const ft_cfd_run *ru = ft_cfd_last_run(U.m);
+    ft_cfd_options oi = model_options("ri", &pi);
+    oi.scheme = FT_NS_SCHEME_RK3_SPLIT;
+    oi.n_field_phases = 0;
+    pi.stop_at = (int)(ru->steps * 3 / 4);
+    assert_int_equal(run_model(&oi, &I, &err), FT_EINTERRUPT);
+    cfd_model_run_free(&I);
+    ft_cfd_options orr = oi;
+    orr.progress_ctx = &pr;
+    orr.stop_ctx = &pr;
+    orr.resume = 1;
+    if (run_model(&orr, &R, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    const ft_cfd_run *rr = ft_cfd_last_run(R.m);
+    assert_true(rr->resumed);
+    long d = cfd_runs_differ(ru, rr);
+    print_message("rk3_split: resumed at t = %g: %ld steps, %ld values differ from the "
+                  "uninterrupted run\n",
+                  rr->resumed_t, rr->steps, d);
+    assert_true(rr->resumed_t > 1.0); /* mid-cycle, from the stop's checkpoint */
+    assert_int_equal(d, 0);
+    cfd_model_run_free(&U);
+    cfd_model_run_free(&R);
+}
+
 /* Resuming the wrong thing is refused clearly; so is resuming nothing. */
 static void test_model_refusals(void **state)
 {
@@ -660,6 +711,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_fields_taylor_green),
         cmocka_unit_test(test_model_resume),
+        cmocka_unit_test(test_model_resume_rk3_split),
         cmocka_unit_test(test_model_refusals),
         cmocka_unit_test(test_field_files),
     };
