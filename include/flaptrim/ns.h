@@ -28,7 +28,8 @@
  * factor exp(−ν |k|² Δt), Adams–Bashforth 2 with variable step (Heun/RK2
  * start), Δt limited by CFL, by the penalization and sponge constants C_η,
  * C_sp and by a user maximum (C_η only with the explicit penalization:
- * FT_NS_SCHEME_AB2_SPLIT integrates it exactly, as a step of its own).
+ * FT_NS_SCHEME_AB2_SPLIT and FT_NS_SCHEME_RK3_SPLIT integrate it exactly,
+ * as a step of its own).
  *
  * Parallel layout: threads (OpenMP loops and FFTW's OpenMP threads, one
  * pool) on every rank and, with ft_ns_options.comm, MPI: the grid is split
@@ -339,7 +340,9 @@ ft_status ft_ns_advance(ft_ns_solver *s, double t_end, long max_steps, long *ste
  *   M = ∫ (x − x0) × (χ/C_η)(u − u_s) dV + d/dt ∫ (x − x0) × χ u_s dV,
  * x0 the moment point. With FT_NS_SCHEME_AB2_SPLIT the rate χ/C_η is
  * replaced by what the step's exact penalization removes,
- * (1 − e^{−χΔt/C_η})/Δt (the same as Δt → 0), Δt the step that follows.
+ * (1 − e^{−χΔt/C_η})/Δt (the same as Δt → 0), Δt the step that follows;
+ * with FT_NS_SCHEME_RK3_SPLIT by what the relaxation at t removes over
+ * τ = (Δt_before + Δt_after)/2, per τ (docs/theory.md §10.4).
  * The time derivative is a backward difference over
  * the last mask evaluations (order 2 from the third step on). For a part
  * moving rigidly with velocity v0 + Ω × (x − x0), the power the part

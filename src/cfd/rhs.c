@@ -98,8 +98,8 @@ static void nonlinear_pass(ft_ns_solver *s, double pen_dt, double umax[3], doubl
             size_t row = ((size_t)k * ny + j) * px;
             double *pen = s->pen_rows + (size_t)ft_omp_thread() * 3 * nx;
             int xa = 0, xb = 0;
-            int penalized =
-                s->nparts > 0 && pen_dt != 0.0 && ft_ns_penalty_row(s, k, j, row, pen_dt, pen, &xa, &xb);
+            int penalized = s->nparts > 0 && pen_dt != 0.0 &&
+                            ft_ns_penalty_row(s, k, j, row, pen_dt, pen, &xa, &xb);
             if (pen_dt > 0.0) {
                 for (int c = 0; c < 3; c++) {
                     double *d = s->pen[c] + row;

@@ -163,8 +163,8 @@ void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3])
  * right-hand side Ñ, two work fields), i.e. 12 scalar fields of
  * 2 (nx/2 + 1) ny nz_local doubles (with MPI, FFTW's local allocation,
  * which may exceed the slab by a little): 96 (1 + 2/nx) bytes per grid point,
- * plus per-axis tables and per-thread penalty rows; the split scheme adds
- * three fields for its penalization increment (15 in all).
+ * plus per-axis tables and per-thread penalty rows; the split schemes add
+ * three fields for the penalization increment (15 in all).
  * Parts add 4 doubles per point of their largest box (ft_ns_add_part).
  */
 enum { FIELDS = 12, AXIS_TABLES = 5 };

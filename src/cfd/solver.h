@@ -6,6 +6,7 @@
  *   projection.c  curl, projection and divergence in Fourier space
  *   sponge.c      sponge mask profiles
  *   stepper.c     IF-AB2 time step with its RK2 start, Δt choice
+ *   stepper_strang.c  RK3_SPLIT: Strang-split relaxation and IF-RK3
  *   parts.c       part registration, bounding boxes, mask filling
  *   forces.c      part loads
  *   mask_ellipsoid.c  the ellipsoid/sphere mask provider
@@ -18,8 +19,10 @@
  *   nprev  E(Δt_{n−1}) N̂^{n−1}: the last right-hand side carried to t_n
  *   work1  physical u, then the sponge source g = −(χ_sp/C_sp) ω
  *   work2  physical ω, then the nonlinear term, then N̂^n
- *   pen    (AB2_SPLIT only) δ = u^p − u^n of the exact penalization,
- *          then FFT(δ)
+ *   pen    (split schemes only) δ = u^p − u^n of the exact penalization,
+ *          then FFT(δ); RK3_SPLIT: also the relaxed û during the stages
+ *   nprev  RK3_SPLIT: the relaxation's combined increment, then the
+ *          low-storage RK3 register q (no AB2 history)
  * The AB2 update also writes û^{n+1} and ω̂^{n+1} into work1, work2 (it
  * visits every mode anyway), which saves the next step a pass; work_ready
  * records that, and everything else that uses the work arrays clears it.
