@@ -400,15 +400,10 @@ static double *read_field(const char *path, const char *name, int comps, size_t 
     return v;
 }
 
-/* The uninterrupted run U; run I stopped by its stop callback in the second
- * cycle, its checkpoint then truncated; run R resumed from I's PATH.prev
- * (the end of the first cycle). R's arrays, loads and field files equal U's. */
-static void test_model_resume(void **state)
+/* Remove the checkpoints and field directories of the runs tagged a, b. */
+static void clear_model_files(const char *a, const char *b)
 {
-    (void)state;
-    char dir[512];
-    scratch(dir, sizeof dir, "");
-    static const char *const tags[] = {"u", "i"};
+    const char *const tags[2] = {a, b};
     for (int t = 0; t < 2; t++) {
         char p[700];
         snprintf(p, sizeof p, "%s/%s_fields", SCRATCH, tags[t]);
@@ -420,6 +415,17 @@ static void test_model_resume(void **state)
         snprintf(p, sizeof p, "%s/%s.h5.prev", SCRATCH, tags[t]);
         unlink(p);
     }
+}
+
+/* The uninterrupted run U; run I stopped by its stop callback in the second
+ * cycle, its checkpoint then truncated; run R resumed from I's PATH.prev
+ * (the end of the first cycle). R's arrays, loads and field files equal U's. */
+static void test_model_resume(void **state)
+{
+    (void)state;
+    char dir[512];
+    scratch(dir, sizeof dir, "");
+    clear_model_files("u", "i");
     ft_error err;
     cfd_probe pu = {0, 0, ""}, pi = {0, 0, ""}, pr = {0, 0, ""};
     ft_cfd_options ou = model_options("u", &pu);
@@ -497,16 +503,7 @@ static void test_model_resume_rk3_split(void **state)
     (void)state;
     char dir[512];
     scratch(dir, sizeof dir, "");
-    static const char *const tags[] = {"ru", "ri"};
-    for (int t = 0; t < 2; t++) {
-        char p[700];
-        snprintf(p, sizeof p, "%s/%s_fields", SCRATCH, tags[t]);
-        rm_rf(p);
-        snprintf(p, sizeof p, "%s/%s.h5", SCRATCH, tags[t]);
-        unlink(p);
-        snprintf(p, sizeof p, "%s/%s.h5.prev", SCRATCH, tags[t]);
-        unlink(p);
-    }
+    clear_model_files("ru", "ri");
     ft_error err;
     cfd_probe pu = {0, 0, ""}, pi = {0, 0, ""}, pr = {0, 0, ""};
     ft_cfd_options ou = model_options("ru", &pu);

@@ -137,8 +137,24 @@ static void test_exact_penalization(void **state)
     exact_penalization(FT_NS_SCHEME_RK3_SPLIT);
 }
 
-/* A moving, turning ellipsoid in a 16³ box: an insect-like state. */
-static ft_ns_solver *moving_body(int n, ft_ns_scheme scheme, double dt_fixed, int threads)
+/* The free stream of the order test: u_∞ = (0.3, 0, 0.1) (t/0.128)², which
+ * starts from rest with zero acceleration, so the flow past a body at rest
+ * starts in the state the penalized equations hold (u = 0 everywhere) and
+ * stays smooth in t: no initial layer of duration C_η, whose splitting
+ * error would take the order below the scheme's. */
+static void accelerating(void *ctx, double t, double u[3])
+{
+    (void)ctx;
+    const double r = t / 0.128;
+    u[0] = 0.3 * r * r;
+    u[1] = 0.0;
+    u[2] = 0.1 * r * r;
+}
+
+/* An ellipsoid in a 16³ box: moving and turning in a uniform stream (an
+ * insect-like state), or, with `still`, at rest, turned by 0.3 rad about
+ * y, in the accelerating stream above. */
+static ft_ns_solver *body(int n, ft_ns_scheme scheme, double dt_fixed, int threads, int still)
 {
     ft_ns_options o;
     ft_ns_options_default(&o);
@@ -151,7 +167,10 @@ static ft_ns_solver *moving_body(int n, ft_ns_scheme scheme, double dt_fixed, in
     o.sponge_thickness[0] = 0.6;
     o.c_sponge = 0.1;
     o.impose_mean_flow = 1;
-    o.mean_flow[0] = 0.3;
+    if (still)
+        o.mean_flow_fn = accelerating;
+    else
+        o.mean_flow[0] = 0.3;
     o.threads = threads;
     o.scheme = scheme;
     ft_ns_solver *s = NULL;
@@ -162,11 +181,23 @@ static ft_ns_solver *moving_body(int n, ft_ns_scheme scheme, double dt_fixed, in
     memset(&e, 0, sizeof e);
     e.center[0] = 2.5, e.center[1] = 3.0, e.center[2] = 3.3;
     e.semi_axes[0] = 1.2, e.semi_axes[1] = 0.6, e.semi_axes[2] = 0.5;
-    e.velocity[0] = 0.8, e.velocity[2] = -0.4;
-    e.omega[1] = 2.0;
+    if (still) {
+        const double ca = cos(0.3), sa = sin(0.3);
+        e.axes[0][0] = ca, e.axes[0][2] = -sa;
+        e.axes[1][1] = 1.0;
+        e.axes[2][0] = sa, e.axes[2][2] = ca;
+    } else {
+        e.velocity[0] = 0.8, e.velocity[2] = -0.4;
+        e.omega[1] = 2.0;
+    }
     if (ft_ns_add_ellipsoid(s, &e, NULL, &err) != FT_OK)
         fail_msg("%s", err.message);
     return s;
+}
+
+static ft_ns_solver *moving_body(int n, ft_ns_scheme scheme, double dt_fixed, int threads)
+{
+    return body(n, scheme, dt_fixed, threads, 0);
 }
 
 /* Velocity at t_end (3 n³ values, caller frees) with a constant step. */
@@ -212,51 +243,14 @@ static void test_time_order(void **state)
     assert_true(fabs(p2 - 1.0) < 0.3);
 }
 
-/* The free stream of the order test: u_∞ = (0.3, 0, 0.1) (t/0.128)², which
- * starts from rest with zero acceleration, so the flow past a body at rest
- * starts in the state the penalized equations hold (u = 0 everywhere) and
- * stays smooth in t: no initial layer of duration C_η, whose splitting
- * error would take the order below the scheme's. */
-static void accelerating(void *ctx, double t, double u[3])
-{
-    (void)ctx;
-    const double r = t / 0.128;
-    u[0] = 0.3 * r * r;
-    u[1] = 0.0;
-    u[2] = 0.1 * r * r;
-}
-
-/* RK3_SPLIT: loads (force and moment, 6 values) on an ellipsoid at rest,
- * turned about y, in that stream at t_load with a constant step: advance
- * to t_load, then one step, whose relaxation at t_load gives them. */
+/* RK3_SPLIT: loads (force and moment, 6 values) on the still body at
+ * t_load with a constant step: advance to t_load, then one step, whose
+ * relaxation at t_load gives them. */
 static void loads_at(int n, double dt, double t_load, double out[6])
 {
-    ft_ns_options o;
-    ft_ns_options_default(&o);
-    for (int a = 0; a < 3; a++)
-        o.n[a] = n;
-    o.nu = 0.05;
-    o.c_eta = 2e-3;
-    o.dt_fixed = dt;
-    o.sponge_thickness[0] = 0.6;
-    o.c_sponge = 0.1;
-    o.impose_mean_flow = 1;
-    o.mean_flow_fn = accelerating;
-    o.scheme = FT_NS_SCHEME_RK3_SPLIT;
-    ft_ns_solver *s = NULL;
+    ft_ns_solver *s = body(n, FT_NS_SCHEME_RK3_SPLIT, dt, 1, 1);
     ft_error err;
-    if (ft_ns_create(&o, &s, &err) != FT_OK)
-        fail_msg("%s", err.message);
-    ft_ns_ellipsoid e;
-    memset(&e, 0, sizeof e);
-    e.center[0] = 2.5, e.center[1] = 3.0, e.center[2] = 3.3;
-    e.semi_axes[0] = 1.2, e.semi_axes[1] = 0.6, e.semi_axes[2] = 0.5;
-    const double ca = cos(0.3), sa = sin(0.3); /* turned by 0.3 rad about y */
-    e.axes[0][0] = ca, e.axes[0][2] = -sa;
-    e.axes[1][1] = 1.0;
-    e.axes[2][0] = sa, e.axes[2][2] = ca;
-    if (ft_ns_add_ellipsoid(s, &e, NULL, &err) != FT_OK ||
-        ft_ns_advance(s, t_load, 0, NULL, &err) != FT_OK || ft_ns_step(s, 0.0, &err) != FT_OK)
+    if (ft_ns_advance(s, t_load, 0, NULL, &err) != FT_OK || ft_ns_step(s, 0.0, &err) != FT_OK)
         fail_msg("%s", err.message);
     ft_ns_loads l;
     assert_int_equal(ft_ns_part_loads(s, 0, &l, &err), FT_OK);
