@@ -28,7 +28,8 @@
  * factor exp(−ν |k|² Δt), Adams–Bashforth 2 with variable step (Heun/RK2
  * start), Δt limited by CFL, by the penalization and sponge constants C_η,
  * C_sp and by a user maximum (C_η only with the explicit penalization:
- * FT_NS_SCHEME_AB2_SPLIT integrates it exactly, as a step of its own).
+ * FT_NS_SCHEME_AB2_SPLIT and FT_NS_SCHEME_RK3_SPLIT integrate it exactly,
+ * as a step of its own).
  *
  * Parallel layout: threads (OpenMP loops and FFTW's OpenMP threads, one
  * pool) on every rank and, with ft_ns_options.comm, MPI: the grid is split
@@ -91,14 +92,21 @@ const char *ft_ns_fft_effort_name(ft_ns_fft_effort e);
  *             u ← u_s + (u − u_s) e^{−χΔt/C_η}, at the start of every
  *             step, then projected with the step: Δt is not bounded by C_η
  *             (first order in Δt; three more transforms and three more
- *             fields). */
+ *             fields).
+ *  RK3_SPLIT  Strang splitting: the same exact pointwise penalization,
+ *             projected, over half a step on each side of a step of the
+ *             rest by the low-storage Runge–Kutta 3 with the viscous
+ *             integrating factor (docs/theory.md §10.4); the two halves
+ *             at one time are taken as one sub-stepped relaxation at the
+ *             start of a step. Δt is not bounded by C_η. */
 typedef enum {
     FT_NS_SCHEME_AB2 = 0,
     FT_NS_SCHEME_AB2_SPLIT,
+    FT_NS_SCHEME_RK3_SPLIT,
     FT_NS_SCHEME_COUNT
 } ft_ns_scheme;
 
-/* "ab2", "ab2_split" (NULL for anything else). */
+/* "ab2", "ab2_split", "rk3_split" (NULL for anything else). */
 const char *ft_ns_scheme_name(ft_ns_scheme s);
 
 /* An MPI communicator behind a typed handle, so that this header needs no
@@ -332,7 +340,9 @@ ft_status ft_ns_advance(ft_ns_solver *s, double t_end, long max_steps, long *ste
  *   M = ∫ (x − x0) × (χ/C_η)(u − u_s) dV + d/dt ∫ (x − x0) × χ u_s dV,
  * x0 the moment point. With FT_NS_SCHEME_AB2_SPLIT the rate χ/C_η is
  * replaced by what the step's exact penalization removes,
- * (1 − e^{−χΔt/C_η})/Δt (the same as Δt → 0), Δt the step that follows.
+ * (1 − e^{−χΔt/C_η})/Δt (the same as Δt → 0), Δt the step that follows;
+ * with FT_NS_SCHEME_RK3_SPLIT by what the relaxation at t removes over
+ * τ = (Δt_before + Δt_after)/2, per τ (docs/theory.md §10.4).
  * The time derivative is a backward difference over
  * the last mask evaluations (order 2 from the third step on). For a part
  * moving rigidly with velocity v0 + Ω × (x − x0), the power the part

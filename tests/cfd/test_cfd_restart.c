@@ -400,15 +400,10 @@ static double *read_field(const char *path, const char *name, int comps, size_t 
     return v;
 }
 
-/* The uninterrupted run U; run I stopped by its stop callback in the second
- * cycle, its checkpoint then truncated; run R resumed from I's PATH.prev
- * (the end of the first cycle). R's arrays, loads and field files equal U's. */
-static void test_model_resume(void **state)
+/* Remove the checkpoints and field directories of the runs tagged a, b. */
+static void clear_model_files(const char *a, const char *b)
 {
-    (void)state;
-    char dir[512];
-    scratch(dir, sizeof dir, "");
-    static const char *const tags[] = {"u", "i"};
+    const char *const tags[2] = {a, b};
     for (int t = 0; t < 2; t++) {
         char p[700];
         snprintf(p, sizeof p, "%s/%s_fields", SCRATCH, tags[t]);
@@ -420,6 +415,17 @@ static void test_model_resume(void **state)
         snprintf(p, sizeof p, "%s/%s.h5.prev", SCRATCH, tags[t]);
         unlink(p);
     }
+}
+
+/* The uninterrupted run U; run I stopped by its stop callback in the second
+ * cycle, its checkpoint then truncated; run R resumed from I's PATH.prev
+ * (the end of the first cycle). R's arrays, loads and field files equal U's. */
+static void test_model_resume(void **state)
+{
+    (void)state;
+    char dir[512];
+    scratch(dir, sizeof dir, "");
+    clear_model_files("u", "i");
     ft_error err;
     cfd_probe pu = {0, 0, ""}, pi = {0, 0, ""}, pr = {0, 0, ""};
     ft_cfd_options ou = model_options("u", &pu);
@@ -485,6 +491,48 @@ static void test_model_resume(void **state)
             free(vb);
         }
     }
+    cfd_model_run_free(&U);
+    cfd_model_run_free(&R);
+}
+
+/* The same through the model with [cfd] scheme = rk3_split: a run stopped
+ * three quarters through (the stop writes a checkpoint mid-cycle) and
+ * resumed equals the uninterrupted one bit for bit. */
+static void test_model_resume_rk3_split(void **state)
+{
+    (void)state;
+    char dir[512];
+    scratch(dir, sizeof dir, "");
+    clear_model_files("ru", "ri");
+    ft_error err;
+    cfd_probe pu = {0, 0, ""}, pi = {0, 0, ""}, pr = {0, 0, ""};
+    ft_cfd_options ou = model_options("ru", &pu);
+    ou.scheme = FT_NS_SCHEME_RK3_SPLIT;
+    ou.n_field_phases = 0;
+    cfd_model_run U, I, R;
+    if (run_model(&ou, &U, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    const ft_cfd_run *ru = ft_cfd_last_run(U.m);
+    ft_cfd_options oi = model_options("ri", &pi);
+    oi.scheme = FT_NS_SCHEME_RK3_SPLIT;
+    oi.n_field_phases = 0;
+    pi.stop_at = (int)(ru->steps * 3 / 4);
+    assert_int_equal(run_model(&oi, &I, &err), FT_EINTERRUPT);
+    cfd_model_run_free(&I);
+    ft_cfd_options orr = oi;
+    orr.progress_ctx = &pr;
+    orr.stop_ctx = &pr;
+    orr.resume = 1;
+    if (run_model(&orr, &R, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    const ft_cfd_run *rr = ft_cfd_last_run(R.m);
+    assert_true(rr->resumed);
+    long d = cfd_runs_differ(ru, rr);
+    print_message("rk3_split: resumed at t = %g: %ld steps, %ld values differ from the "
+                  "uninterrupted run\n",
+                  rr->resumed_t, rr->steps, d);
+    assert_true(rr->resumed_t > 1.0); /* mid-cycle, from the stop's checkpoint */
+    assert_int_equal(d, 0);
     cfd_model_run_free(&U);
     cfd_model_run_free(&R);
 }
@@ -660,6 +708,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_fields_taylor_green),
         cmocka_unit_test(test_model_resume),
+        cmocka_unit_test(test_model_resume_rk3_split),
         cmocka_unit_test(test_model_refusals),
         cmocka_unit_test(test_field_files),
     };
