@@ -14,10 +14,18 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
   io/h5fields_read.c io/checkpoint_hash.c io/checkpoint_item.c io/checkpoint_seal.c
   io/checkpoint_write.c io/checkpoint_read.c
   io/airloads_file.c)
-set(FT_CFD cfd/fft_fftw.c cfd/fft_mirror.c cfd/grid.c cfd/solver.c cfd/rhs.c cfd/projection.c cfd/sponge.c
+# The solver core: every source that sees the solver's fields (struct
+# ft_ns_solver, the FFT layer), compiled twice, in double (in libflaptrim's
+# own list) and in single precision (flaptrim_single below), with the names
+# of cfd/precision_names.h; cfd/precision.c picks one per solver
+# (cfd/real.h, docs/theory.md §10). A new source that sees the fields goes
+# here (and fft_mpi.c's line below).
+set(FT_CFD_PRECISION cfd/fft_fftw.c cfd/fft_mirror.c cfd/solver.c cfd/rhs.c cfd/projection.c
   cfd/stepper.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
-  cfd/mask_wing.c cfd/cfd_model.c cfd/cfd_options.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
-  cfd/surface_split.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+  cfd/mask_wing.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
+  cfd/surface_split.c)
+set(FT_CFD ${FT_CFD_PRECISION} cfd/precision.c cfd/grid.c cfd/sponge.c
+  cfd/cfd_model.c cfd/cfd_options.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 # results: the files and JSON documents of the commands (loads histories,
 # summaries, trim/sweep/stability/optimize JSON, sweep tables and plots), above
 # case/ and the studies whose results they write; io/ below knows none of them
@@ -48,21 +56,36 @@ pkg_search_module(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial hdf5)
 target_link_libraries(flaptrim PRIVATE PkgConfig::HDF5)
 # CFD: FFTW3 (pkg-config names only -lfftw3) with OpenMP loops and FFTW's OpenMP threads, so
 # loops and transforms share one thread pool; without OpenMP, FFTW's pthreads (fftw3_threads).
+# The single-precision core uses FFTW's float library, fftw3f (Debian: libfftw3-dev too).
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET GLOBAL fftw3f)
+set_source_files_properties(${FT_CFD_PRECISION} PROPERTIES COMPILE_OPTIONS
+  "-include;${PROJECT_SOURCE_DIR}/src/cfd/precision_names.h")
+add_library(flaptrim_single OBJECT ${FT_CFD_PRECISION})
+target_compile_definitions(flaptrim_single PRIVATE FT_NS_SINGLE)
+target_include_directories(flaptrim_single PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(flaptrim_single PRIVATE ${FLAPTRIM_WARNINGS})
+set_target_properties(flaptrim_single PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(flaptrim_single PRIVATE PkgConfig::FFTW3F)
+target_sources(flaptrim PRIVATE $<TARGET_OBJECTS:flaptrim_single>)
 find_package(OpenMP COMPONENTS C)
 if(OpenMP_C_FOUND)
   set_target_properties(OpenMP::OpenMP_C PROPERTIES IMPORTED_GLOBAL TRUE)
-  target_link_libraries(flaptrim PRIVATE fftw3_omp PkgConfig::FFTW3 OpenMP::OpenMP_C)
+  target_link_libraries(flaptrim PRIVATE fftw3_omp fftw3f_omp PkgConfig::FFTW3 PkgConfig::FFTW3F
+    OpenMP::OpenMP_C)
+  target_link_libraries(flaptrim_single PRIVATE OpenMP::OpenMP_C)
 else()
-  target_link_libraries(flaptrim PRIVATE fftw3_threads PkgConfig::FFTW3)
+  target_link_libraries(flaptrim PRIVATE fftw3_threads fftw3f_threads PkgConfig::FFTW3
+    PkgConfig::FFTW3F)
 endif()
 # MPI (optional): FFTW-MPI's slab decomposition behind the same FFT layer (cfd/fft_mpi.c);
 # on by default when MPI (C) and libfftw3_mpi are found (Debian: libopenmpi-dev
 # openmpi-bin libfftw3-mpi-dev). Off, the serial FFT backend is all there is.
 find_package(MPI COMPONENTS C QUIET)
 find_library(FFTW3_MPI_LIBRARY fftw3_mpi HINTS ${FFTW3_LIBRARY_DIRS})
+find_library(FFTW3F_MPI_LIBRARY fftw3f_mpi HINTS ${FFTW3F_LIBRARY_DIRS})
 find_path(FFTW3_MPI_INCLUDE_DIR fftw3-mpi.h HINTS ${FFTW3_INCLUDE_DIRS})
-if(MPI_C_FOUND AND FFTW3_MPI_LIBRARY AND FFTW3_MPI_INCLUDE_DIR)
+if(MPI_C_FOUND AND FFTW3_MPI_LIBRARY AND FFTW3F_MPI_LIBRARY AND FFTW3_MPI_INCLUDE_DIR)
   set(FT_MPI_FOUND ON)
 else()
   set(FT_MPI_FOUND OFF)
@@ -70,29 +93,35 @@ endif()
 option(FLAPTRIM_MPI "MPI with FFTW-MPI's slab decomposition in the Navier-Stokes solver" ${FT_MPI_FOUND})
 if(FLAPTRIM_MPI)
   if(NOT FT_MPI_FOUND)
-    message(FATAL_ERROR "FLAPTRIM_MPI=ON needs MPI for C and libfftw3_mpi "
+    message(FATAL_ERROR "FLAPTRIM_MPI=ON needs MPI for C, libfftw3_mpi and libfftw3f_mpi "
       "(Debian: libopenmpi-dev openmpi-bin libfftw3-mpi-dev), or -DFLAPTRIM_MPI=OFF")
   endif()
   set_target_properties(MPI::MPI_C PROPERTIES IMPORTED_GLOBAL TRUE)
+  set_source_files_properties(cfd/fft_mpi.c PROPERTIES COMPILE_OPTIONS
+    "-include;${PROJECT_SOURCE_DIR}/src/cfd/precision_names.h")
   target_sources(flaptrim PRIVATE cfd/fft_mpi.c)
+  target_sources(flaptrim_single PRIVATE cfd/fft_mpi.c)
   target_compile_definitions(flaptrim PRIVATE FT_HAVE_MPI)
+  target_compile_definitions(flaptrim_single PRIVATE FT_HAVE_MPI)
   target_include_directories(flaptrim SYSTEM PRIVATE ${FFTW3_MPI_INCLUDE_DIR})
-  target_link_libraries(flaptrim PRIVATE ${FFTW3_MPI_LIBRARY} MPI::MPI_C)
+  target_include_directories(flaptrim_single SYSTEM PRIVATE ${FFTW3_MPI_INCLUDE_DIR})
+  target_link_libraries(flaptrim PRIVATE ${FFTW3_MPI_LIBRARY} ${FFTW3F_MPI_LIBRARY} MPI::MPI_C)
+  target_link_libraries(flaptrim_single PRIVATE MPI::MPI_C)
 endif()
 message(STATUS "flaptrim: MPI ${FLAPTRIM_MPI}")
 # For flaptrim.pc: what a static link of libflaptrim needs besides pkg-config
 # modules (FFTW's thread and MPI libraries have no .pc files on Debian).
-set(FT_PC_REQUIRES "gsl nlopt inih libcjson plplot fftw3 ${HDF5_MODULE_NAME}")
+set(FT_PC_REQUIRES "gsl nlopt inih libcjson plplot fftw3 fftw3f ${HDF5_MODULE_NAME}")
 # FT_PC_LIBS follows what was detected: FFTW's OpenMP or pthreads library,
 # libmvec only when the QS loop uses it (set below), MPI's FFTW.
 if(OpenMP_C_FOUND)
-  set(FT_PC_LIBS "-lfftw3_omp")
+  set(FT_PC_LIBS "-lfftw3_omp -lfftw3f_omp")
 else()
-  set(FT_PC_LIBS "-lfftw3_threads")
+  set(FT_PC_LIBS "-lfftw3_threads -lfftw3f_threads")
 endif()
 if(FLAPTRIM_MPI)
   set(FT_PC_REQUIRES "${FT_PC_REQUIRES} ompi-c")
-  set(FT_PC_LIBS "-lfftw3_mpi ${FT_PC_LIBS}")
+  set(FT_PC_LIBS "-lfftw3_mpi -lfftw3f_mpi ${FT_PC_LIBS}")
 endif()
 # The QS strip loop is written to vectorise (#pragma omp simd, branch-free);
 # glibc's libmvec supplies a vector atan2 when the toolchain has it

@@ -57,6 +57,7 @@ ft_add_test(validate/test_validate)
 # the test's own spectral divergence of the field files
 target_link_libraries(test_cfd_restart PRIVATE PkgConfig::FFTW3)
 ft_add_test(cfd/test_cfd_warm)
+ft_add_test(cfd/test_cfd_precision)
 ft_add_test(cfd/test_cfd_split)
 ft_add_test(cfd/test_cfd_scheme)
 ft_add_test(cfd/test_cfd_symmetry PRIVATE_UNITS)

@@ -89,6 +89,8 @@ typedef struct {
     double c_eta;          /* penalization constant [1/f] (default 2e-3)        */
     double cfl;            /* (default 0.2)                                     */
     ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
+    ft_ns_precision precision; /* fields and FFTs (ft_ns_options.precision;
+                              default DOUBLE)                                  */
     ft_cfd_symmetry symmetry; /* half box when symmetric (default AUTO)         */
     double thickness;      /* wing thickness [R]; 0: 1 grid spacing             */
     double smoothing;      /* mask edge half-width [R]; 0: half a grid spacing  */

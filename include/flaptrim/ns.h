@@ -101,6 +101,24 @@ typedef enum {
 /* "ab2", "ab2_split" (NULL for anything else). */
 const char *ft_ns_scheme_name(ft_ns_scheme s);
 
+/* Floating-point type of the solver's grid-sized fields (docs/theory.md
+ * §10, "Single precision"): DOUBLE (the default) or SINGLE, in which the
+ * state û, the carried right-hand side, the work arrays and the split
+ * scheme's increment are float and the transforms FFTW's float library
+ * (half the bytes of those fields; round-off ~6e-8 relative per operation
+ * instead of ~1e-16). Everything this header hands out (loads, energy,
+ * velocities, the options) stays double, and every sum over the grid
+ * accumulates in double. A checkpoint records the precision; a state is
+ * restored only into a solver of the same precision. */
+typedef enum {
+    FT_NS_PRECISION_DOUBLE = 0,
+    FT_NS_PRECISION_SINGLE,
+    FT_NS_PRECISION_COUNT
+} ft_ns_precision;
+
+/* "double", "single" (NULL for anything else). */
+const char *ft_ns_precision_name(ft_ns_precision p);
+
 /* An MPI communicator behind a typed handle, so that this header needs no
  * <mpi.h>: flaptrim/cfd_mpi.h (for programs compiled with MPI) completes
  * the type, struct ft_ns_comm { MPI_Comm comm; }, and ft_ns_comm_of()
@@ -121,6 +139,7 @@ typedef struct ft_ns_options {
     double nu;          /* kinematic viscosity [L_ref²/T_ref] (>= 0)      */
     double c_eta;       /* penalization constant C_η [T_ref] (> 0)        */
     ft_ns_scheme scheme; /* default FT_NS_SCHEME_AB2                       */
+    ft_ns_precision precision; /* fields and FFTs (default DOUBLE)        */
 
     /* Time step Δt = min(dt_max, cfl / max_a(max|u_a| / Δx_a),
      *                    penal_dt_factor C_η (when parts exist; AB2 only),
@@ -199,7 +218,8 @@ ft_status ft_ns_options_check(const ft_ns_options *opt, ft_error *err);
  * added (fields, work arrays, tables; FFTW's own plan memory excluded,
  * typically < 1 %): 12 scalar fields of 2 (nx/2+1) ny nz doubles, i.e.
  * 96 (1 + 2/nx) bytes per grid point (15 fields, 120 (1 + 2/nx) bytes,
- * with FT_NS_SCHEME_AB2_SPLIT). Fails only on invalid options. */
+ * with FT_NS_SCHEME_AB2_SPLIT); half that with FT_NS_PRECISION_SINGLE.
+ * Fails only on invalid options. */
 ft_status ft_ns_memory_estimate(const ft_ns_options *opt, size_t *bytes, ft_error *err);
 
 /* ------------------------------------------------------------------ */

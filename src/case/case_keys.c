@@ -43,6 +43,7 @@ ENUM_ACCESS(equations, ft_trim_equations, ft_trim_equations_name)
 ENUM_ACCESS(hf_solver, ft_hf_solver, ft_hf_solver_name)
 ENUM_ACCESS(fft_plan, ft_ns_fft_effort, ft_ns_fft_effort_name)
 ENUM_ACCESS(scheme, ft_ns_scheme, ft_ns_scheme_name)
+ENUM_ACCESS(precision, ft_ns_precision, ft_ns_precision_name)
 ENUM_ACCESS(symmetry, ft_cfd_symmetry, ft_cfd_symmetry_name)
 ENUM_ACCESS(qref, ft_qref_mode, ft_qref_mode_name)
 ENUM_ACCESS(eta_rule, ft_eta_rule, ft_eta_rule_name)
@@ -396,6 +397,10 @@ static const ft_case_key table[] = {
           "Time scheme: ab2 keeps the penalization explicit (dt <= 0.9 c_eta); ab2_split "
           "integrates it exactly, so dt is set by the CFL alone (docs/theory.md 10.4)."),
      ENUM(scheme, FT_NS_SCHEME_COUNT), CASE_FIELD(cfd.scheme)},
+    {INFO("cfd", "precision", "", "single", "double", "double|single",
+          "Floating point of the solver's fields and FFTs: single halves their memory; loads, "
+          "sums and outputs stay double (docs/theory.md 10.6)."),
+     ENUM(precision, FT_NS_PRECISION_COUNT), CASE_FIELD(cfd.precision)},
     {INFO("cfd", "symmetry", "", "none", "auto", "auto|none",
           "auto: a case mirror-symmetric about the body x-z plane (no turn, no sideslip, equal "
           "wing kinematics) runs on the half box at about half the cost (docs/theory.md 9); "

@@ -90,6 +90,10 @@ ft_status ft_cfd_options_check(const ft_cfd_options *o, ft_error *err)
         {"periodic_tol", o->periodic_tol, 0.0, HUGE_VAL, FT_LO_OPEN},
     };
     ft_status st = ft_option_ranges("cfd", r, (int)(sizeof r / sizeof *r), err);
+    if (st == FT_OK && (o->precision < FT_NS_PRECISION_DOUBLE ||
+                        o->precision >= FT_NS_PRECISION_COUNT))
+        st = ft_option_refuse(FT_EINVAL, "cfd", "precision", err,
+                              "precision = %d: must be double or single", (int)o->precision);
     if (st == FT_OK)
         st = check_cycles(o, err);
     if (st == FT_OK)
@@ -117,6 +121,7 @@ void ft_cfd_solver_options(const ft_cfd_options *o, const ft_aero_input *in, ft_
     so->c_eta = o->c_eta;
     so->cfl = o->cfl;
     so->scheme = o->scheme;
+    so->precision = o->precision;
     so->c_sponge = o->c_sponge;
     so->impose_mean_flow = 1;
     so->threads = o->threads;

@@ -92,7 +92,7 @@ static void fourier_dims(const ft_ns_solver *s, size_t dims[3])
 
 /* Copy this rank's rows of kz-plane `kz` between field f (FFT layout) and
  * plane buffer b ([ky][kx] complex). to_plane: f -> b, else b -> f. */
-static void plane_rows(const ft_ns_solver *s, double *f, int kz, double *b, int to_plane)
+static void plane_rows(const ft_ns_solver *s, ft_real *f, int kz, double *b, int to_plane)
 {
     const ft_fft_layout *L = s->layout;
     const size_t row_doubles = 2 * (size_t)L->nkx;
@@ -102,14 +102,20 @@ static void plane_rows(const ft_ns_solver *s, double *f, int kz, double *b, int 
             size_t row = ft_ns_fourier_row(L, p, q, &jy, &kk);
             if (kk != kz)
                 continue;
-            double *fr = f + 2 * row;
+            ft_real *fr = f + 2 * row;
             double *br = b + (size_t)jy * row_doubles;
-            memcpy(to_plane ? br : fr, to_plane ? fr : br, row_doubles * sizeof(double));
+            /* a float state goes out as doubles and comes back exactly */
+            for (size_t i = 0; i < row_doubles; i++) {
+                if (to_plane)
+                    br[i] = fr[i];
+                else
+                    fr[i] = (ft_real)br[i];
+            }
         }
 }
 
 /* Write Fourier field f as complex item `name`, one kz-plane at a time. */
-static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *name, double *f,
+static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *name, ft_real *f,
                              double *plane, ft_error *err)
 {
     size_t dims[3];
@@ -130,7 +136,7 @@ static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *nam
 
 /* Read complex item `name` into Fourier field f, one kz-plane at a time. */
 static ft_status get_fourier(ft_ns_solver *s, const ft_ckpt_reader *r, const char *name,
-                             double *f, double *plane, ft_error *err)
+                             ft_real *f, double *plane, ft_error *err)
 {
     size_t dims[3];
     fourier_dims(s, dims);
@@ -193,6 +199,8 @@ ft_status ft_ns_state_write(ft_ns_solver *s, ft_ckpt_writer *w, ft_error *err)
         ft_ckpt_put_int64(w, "ns_rhs_count", s->rhs_count, err);
         /* the time scheme: a resume must continue with the same one */
         ft_ckpt_put_int64(w, "ns_scheme", s->opt.scheme, err);
+        /* and the precision of the fields (the arrays are doubles either way) */
+        ft_ckpt_put_int64(w, "ns_precision", s->opt.precision, err);
         ft_ckpt_put_array(w, "ns_umax_step", 1, &three, s->umax_step, err);
         for (int i = 0; i < np; i++) {
             const ft_ns_part *p = &s->parts[i];
@@ -303,6 +311,21 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             "uses %s ([cfd] scheme); resume with the same scheme",
                             ft_ckpt_reader_path(r), name ? name : "(unknown)",
                             ft_ns_scheme_name(s->opt.scheme));
+    }
+    /* Checkpoints from before single precision have no ns_precision: double. */
+    int64_t precision = FT_NS_PRECISION_DOUBLE;
+    if (ft_ckpt_has(r, "ns_precision") &&
+        (st = ft_ckpt_get_int64(r, "ns_precision", &precision, err)) != FT_OK)
+        return st;
+    if (precision != (int64_t)s->opt.precision) {
+        const char *name = precision >= 0 && precision < FT_NS_PRECISION_COUNT
+                               ? ft_ns_precision_name((ft_ns_precision)precision)
+                               : NULL;
+        return ft_error_set(err, FT_EINVAL,
+                            "%s: the checkpoint was written in %s precision, this run uses %s "
+                            "([cfd] precision); resume with the same precision",
+                            ft_ckpt_reader_path(r), name ? name : "(unknown)",
+                            ft_ns_precision_name(s->opt.precision));
     }
     if (ft_ckpt_has(r, "ns_umax_step") &&
         (st = ft_ckpt_get_array(r, "ns_umax_step", 1, &three, v->umax_step, err)) != FT_OK)

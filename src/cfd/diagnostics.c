@@ -19,8 +19,10 @@ static double spectral_sum(const ft_ns_solver *s, int power)
         for (int i = 0; i < L->nkx; i++) {
             size_t m = 2 * (row + i);
             double a2 = 0.0;
-            for (int c = 0; c < 3; c++)
-                a2 += s->uhat[c][m] * s->uhat[c][m] + s->uhat[c][m + 1] * s->uhat[c][m + 1];
+            for (int c = 0; c < 3; c++) {
+                const double re = s->uhat[c][m], im = s->uhat[c][m + 1]; /* in double */
+                a2 += re * re + im * im;
+            }
             double w = ft_ns_hermitian_weight(i, L->n[0]) * ft_ns_mirror_weight(g, jy);
             if (power == 1)
                 w *= kyz2 + g->k[0][i] * g->k[0][i];
@@ -36,14 +38,14 @@ double ft_ns_energy(const ft_ns_solver *s) { return 0.5 * spectral_sum(s, 0); }
 double ft_ns_dissipation(const ft_ns_solver *s) { return s->opt.nu * spectral_sum(s, 1); }
 
 /* max |f| over this rank's physical points of a field, then all ranks. */
-static double max_abs(const ft_ns_solver *s, const double *f)
+static double max_abs(const ft_ns_solver *s, const ft_real *f)
 {
     const ft_fft_layout *L = s->layout;
     double m = 0.0;
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads) reduction(max: m))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {
-            const double *r = f + ((size_t)k * L->n[1] + j) * L->px;
+            const ft_real *r = f + ((size_t)k * L->n[1] + j) * L->px;
             for (int i = 0; i < L->n[0]; i++)
                 m = fmax(m, fabs(r[i]));
         }
@@ -62,13 +64,16 @@ ft_status ft_ns_max_divergence(ft_ns_solver *s, double *div_max, ft_error *err)
 }
 
 /* Copy the unpadded local rows of physical field f into out. */
-static void copy_out(const ft_ns_solver *s, const double *f, double *out)
+static void copy_out(const ft_ns_solver *s, const ft_real *f, double *out)
 {
     const ft_fft_layout *L = s->layout;
     for (int k = 0; k < L->nz_local; k++)
-        for (int j = 0; j < L->n[1]; j++)
-            memcpy(out + ((size_t)k * L->n[1] + j) * L->n[0],
-                   f + ((size_t)k * L->n[1] + j) * L->px, (size_t)L->n[0] * sizeof(double));
+        for (int j = 0; j < L->n[1]; j++) {
+            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
+            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
+            for (int i = 0; i < L->n[0]; i++)
+                dst[i] = src[i];
+        }
 }
 
 ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const vort[3],
@@ -76,7 +81,7 @@ ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const 
 {
     if (!u)
         return ft_error_set(err, FT_EINVAL, "cfd: get_velocity needs output arrays");
-    const size_t bytes = s->layout->field_doubles * sizeof(double);
+    const size_t bytes = s->layout->field_doubles * sizeof(ft_real);
     s->work_ready = 0;
     for (int c = 0; c < 3; c++)
         memcpy(s->work1[c], s->uhat[c], bytes);

@@ -13,7 +13,9 @@
  * so backward(forward(u)) = N u, N = nx ny nz; the solver folds 1/N into a
  * pass it makes anyway.
  *
- * Layout of one scalar field (a buffer of layout.field_doubles doubles):
+ * Layout of one scalar field (a buffer of layout.field_doubles ft_real
+ * values, cfd/real.h: double, or float in the single-precision build;
+ * "doubles" below means those values):
  *  - physical space: real values [nz_local][ny][px], x fastest, padded to
  *    px = 2 (nx/2 + 1) doubles per row (FFTW's in-place r2c padding); this
  *    rank owns the z-planes z0 .. z0 + nz_local − 1, all of y and x.
@@ -51,6 +53,7 @@
 #include <stddef.h>
 
 #include "flaptrim/ns.h"
+#include "cfd/real.h"
 #include "flaptrim/status.h"
 
 typedef struct ft_fft ft_fft;
@@ -64,7 +67,7 @@ typedef struct {
     int mid_axis;         /* grid axis of the Fourier middle index        */
     int slow0, n_slow_local; /* owned outer indices                      */
     int n_mid;            /* middle indices (all of them)                 */
-    size_t field_doubles; /* doubles to allocate per scalar field         */
+    size_t field_doubles; /* ft_real values to allocate per scalar field  */
     int ranks, rank;      /* decomposition (serial backend: 1, 0)        */
     int mirror;           /* 1: half box in y (n[1] = N_y/2 + 1 planes)   */
 } ft_fft_layout;
@@ -99,13 +102,13 @@ const ft_fft_layout *ft_fft_get_layout(const ft_fft *f);
  * out of memory); free with ft_fft_free_field. Every field passed to the
  * transforms must come from here (FFTW's new-array execute needs the
  * planning alignment). */
-double *ft_fft_alloc_field(const ft_fft *f);
-void ft_fft_free_field(double *field);
+ft_real *ft_fft_alloc_field(const ft_fft *f);
+void ft_fft_free_field(ft_real *field);
 
 /* In-place transforms of one scalar field. backward destroys nothing but
  * its own field. Each call adds to the counters below. */
-void ft_fft_forward(ft_fft *f, double *field);
-void ft_fft_backward(ft_fft *f, double *field);
+void ft_fft_forward(ft_fft *f, ft_real *field);
+void ft_fft_backward(ft_fft *f, ft_real *field);
 
 /* A mirror handle (see above) for a full-box grid n (n[1] even, >= 4),
  * serial: FT_EINVAL otherwise. */
@@ -118,8 +121,8 @@ size_t ft_fft_field_doubles_mirror(const int n[3]);
  * the DCT-I / DST-I described above, on a full box ft_fft_forward and
  * ft_fft_backward (parity ignored). ft_fft_forward and ft_fft_backward on
  * a mirror handle are the even ones. */
-void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity);
-void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity);
+void ft_fft_forward_parity(ft_fft *f, ft_real *field, ft_fft_parity parity);
+void ft_fft_backward_parity(ft_fft *f, ft_real *field, ft_fft_parity parity);
 
 /* Transforms performed and wall-clock seconds spent in them. */
 void ft_fft_counters(const ft_fft *f, long *count, double *seconds);

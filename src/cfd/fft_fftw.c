@@ -105,23 +105,25 @@ ft_status ft_fft_create(const int n[3], int threads, ft_ns_fft_effort effort,
     }
     ft_fft_serial_layout(L, n, n[1], ft_fft_field_doubles(n, NULL));
 
-    double *scratch = ft_fft_alloc_field(f);
+    ft_real *scratch = ft_fft_alloc_field(f);
     if (!scratch) {
         st = ft_error_set(err, FT_ENOMEM, "out of memory for an FFT scratch field (%zu bytes)",
-                          L->field_doubles * sizeof(double));
+                          L->field_doubles * sizeof(ft_real));
         goto cleanup;
     }
     /* fftw_init_threads guards itself against repeated calls; the thread
      * count is a planner setting, so set it for every solver's plans. */
-    if (!fftw_init_threads()) {
+    if (!FT_FFTW(init_threads)()) {
         st = ft_error_set(err, FT_EINVAL, "fftw_init_threads failed");
         goto cleanup;
     }
-    fftw_plan_with_nthreads(threads);
+    FT_FFTW(plan_with_nthreads)(threads);
     unsigned flags = ft_fft_planner_flags(effort);
-    f->forward = fftw_plan_dft_r2c_3d(n[2], n[1], n[0], scratch, (fftw_complex *)scratch, flags);
-    f->backward = fftw_plan_dft_c2r_3d(n[2], n[1], n[0], (fftw_complex *)scratch, scratch, flags);
-    fftw_plan_with_nthreads(1);
+    f->forward =
+        FT_FFTW(plan_dft_r2c_3d)(n[2], n[1], n[0], scratch, (FT_FFTW(complex) *)scratch, flags);
+    f->backward =
+        FT_FFTW(plan_dft_c2r_3d)(n[2], n[1], n[0], (FT_FFTW(complex) *)scratch, scratch, flags);
+    FT_FFTW(plan_with_nthreads)(1);
     if (!f->forward || !f->backward)
         st = ft_error_set(err, FT_EINVAL, "FFTW could not plan a %d x %d x %d transform", n[0],
                           n[1], n[2]);
@@ -139,12 +141,12 @@ void ft_fft_destroy(ft_fft **pf)
         return;
     ft_fft *f = *pf;
     if (f->forward)
-        fftw_destroy_plan(f->forward);
+        FT_FFTW(destroy_plan)(f->forward);
     if (f->backward)
-        fftw_destroy_plan(f->backward);
+        FT_FFTW(destroy_plan)(f->backward);
     if (f->y_dft)
-        fftw_destroy_plan(f->y_dft);
-    fftw_free(f->y_scratch);
+        FT_FFTW(destroy_plan)(f->y_dft);
+    FT_FFTW(free)(f->y_scratch);
     free(f->y_sin);
     free(f->y_cos);
     ft_fft_mpi_free(f->mpi);
@@ -154,28 +156,28 @@ void ft_fft_destroy(ft_fft **pf)
 
 const ft_fft_layout *ft_fft_get_layout(const ft_fft *f) { return &f->layout; }
 
-double *ft_fft_alloc_field(const ft_fft *f)
+ft_real *ft_fft_alloc_field(const ft_fft *f)
 {
     size_t n = f->layout.field_doubles;
-    if (n > SIZE_MAX / sizeof(double))
+    if (n > SIZE_MAX / sizeof(ft_real))
         return NULL;
-    double *p = fftw_malloc(n * sizeof(double));
+    ft_real *p = FT_FFTW(malloc)(n * sizeof(ft_real));
     if (p)
-        memset(p, 0, n * sizeof(double));
+        memset(p, 0, n * sizeof(ft_real));
     return p;
 }
 
-void ft_fft_free_field(double *field)
+void ft_fft_free_field(ft_real *field)
 {
     if (field)
-        fftw_free(field);
+        FT_FFTW(free)(field);
 }
 
-void ft_fft_forward(ft_fft *f, double *field) { ft_fft_forward_parity(f, field, FT_FFT_EVEN); }
+void ft_fft_forward(ft_fft *f, ft_real *field) { ft_fft_forward_parity(f, field, FT_FFT_EVEN); }
 
-void ft_fft_backward(ft_fft *f, double *field) { ft_fft_backward_parity(f, field, FT_FFT_EVEN); }
+void ft_fft_backward(ft_fft *f, ft_real *field) { ft_fft_backward_parity(f, field, FT_FFT_EVEN); }
 
-void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity)
+void ft_fft_forward_parity(ft_fft *f, ft_real *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
     if (f->layout.mirror)
@@ -183,12 +185,12 @@ void ft_fft_forward_parity(ft_fft *f, double *field, ft_fft_parity parity)
     else if (f->mpi)
         ft_fft_mpi_forward(f, field);
     else
-        fftw_execute_dft_r2c(f->forward, field, (fftw_complex *)field);
+        FT_FFTW(execute_dft_r2c)(f->forward, field, (FT_FFTW(complex) *)field);
     f->seconds += ft_fft_wtime() - t0;
     f->count++;
 }
 
-void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity)
+void ft_fft_backward_parity(ft_fft *f, ft_real *field, ft_fft_parity parity)
 {
     double t0 = ft_fft_wtime();
     if (f->layout.mirror)
@@ -196,7 +198,7 @@ void ft_fft_backward_parity(ft_fft *f, double *field, ft_fft_parity parity)
     else if (f->mpi)
         ft_fft_mpi_backward(f, field);
     else
-        fftw_execute_dft_c2r(f->backward, (fftw_complex *)field, field);
+        FT_FFTW(execute_dft_c2r)(f->backward, (FT_FFTW(complex) *)field, field);
     f->seconds += ft_fft_wtime() - t0;
     f->count++;
 }

@@ -17,13 +17,14 @@ typedef struct ft_fft_mpi ft_fft_mpi;
 
 struct ft_fft {
     ft_fft_layout layout;
-    fftw_plan forward, backward;
+    FT_FFTW(plan) forward, backward;
     ft_fft_mpi *mpi;     /* NULL: serial backend                          */
     /* mirror handles (fft_mirror.c): forward/backward are the (z, x)
      * transforms of every y-plane; y_dft the length-ny/2 DFT along y of one
      * z-slab in a scratch slab (one per thread), y_sin/y_cos sin, cos(π m/n) */
-    fftw_plan y_dft;
-    double *y_scratch, *y_sin, *y_cos;
+    FT_FFTW(plan) y_dft;
+    ft_real *y_scratch;
+    double *y_sin, *y_cos;
     int y_threads;
     long count;
     double seconds;
@@ -40,8 +41,8 @@ void ft_fft_serial_layout(ft_fft_layout *L, const int n[3], int ny, size_t field
 unsigned ft_fft_planner_flags(ft_ns_fft_effort effort);
 
 /* The mirror handle's transforms (fft_mirror.c). */
-void ft_fft_mirror_forward(ft_fft *f, double *field, ft_fft_parity parity);
-void ft_fft_mirror_backward(ft_fft *f, double *field, ft_fft_parity parity);
+void ft_fft_mirror_forward(ft_fft *f, ft_real *field, ft_fft_parity parity);
+void ft_fft_mirror_backward(ft_fft *f, ft_real *field, ft_fft_parity parity);
 
 #ifdef FT_HAVE_MPI
 
@@ -53,8 +54,8 @@ size_t ft_fft_mpi_field_doubles(const int n[3], const ft_ns_comm *comm);
 ft_status ft_fft_mpi_plan(ft_fft *f, const ft_ns_comm *comm, int threads, unsigned flags,
                           ft_error *err);
 void ft_fft_mpi_free(ft_fft_mpi *m);
-void ft_fft_mpi_forward(ft_fft *f, double *field);
-void ft_fft_mpi_backward(ft_fft *f, double *field);
+void ft_fft_mpi_forward(ft_fft *f, ft_real *field);
+void ft_fft_mpi_backward(ft_fft *f, ft_real *field);
 void ft_fft_mpi_reduce(const ft_fft_mpi *m, double *v, int n, int take_max);
 ft_status ft_fft_mpi_agree(const ft_fft_mpi *m, ft_status st, ft_error *err);
 void ft_fft_mpi_comm_max(const ft_ns_comm *comm, double *v, int n);
@@ -82,8 +83,8 @@ static inline ft_status ft_fft_mpi_plan(ft_fft *f, const ft_ns_comm *comm, int t
     return ft_fft_mpi_check(comm, threads, err);
 }
 static inline void ft_fft_mpi_free(ft_fft_mpi *m) { (void)m; }
-static inline void ft_fft_mpi_forward(ft_fft *f, double *field) { (void)f, (void)field; }
-static inline void ft_fft_mpi_backward(ft_fft *f, double *field) { (void)f, (void)field; }
+static inline void ft_fft_mpi_forward(ft_fft *f, ft_real *field) { (void)f, (void)field; }
+static inline void ft_fft_mpi_backward(ft_fft *f, ft_real *field) { (void)f, (void)field; }
 static inline void ft_fft_mpi_reduce(const ft_fft_mpi *m, double *v, int n, int take_max)
 {
     (void)m, (void)v, (void)n, (void)take_max;

@@ -41,12 +41,12 @@ size_t ft_fft_field_doubles_mirror(const int n[3])
 
 /* Plan the transforms on scratch (layout filled in), the y tables and
  * scratch slabs for `threads` threads. */
-static int plan(ft_fft *f, double *scratch, int threads, unsigned flags)
+static int plan(ft_fft *f, ft_real *scratch, int threads, unsigned flags)
 {
     const ft_fft_layout *L = &f->layout;
     const int nx = L->n[0], ny = L->n[1], nz = L->n[2], px = L->px, nkx = L->nkx, n = ny - 1;
     f->y_threads = threads;
-    f->y_scratch = fftw_malloc((size_t)threads * ny * px * sizeof(double));
+    f->y_scratch = FT_FFTW(malloc)((size_t)threads * ny * px * sizeof(ft_real));
     f->y_sin = malloc((size_t)n * sizeof(double));
     f->y_cos = malloc((size_t)n * sizeof(double));
     if (!f->y_scratch || !f->y_sin || !f->y_cos)
@@ -58,18 +58,18 @@ static int plan(ft_fft *f, double *scratch, int threads, unsigned flags)
     /* the DFT of length n along the planes of one slab, every kx a vector
      * element; planned on the first scratch slab (executed on each), with
      * one thread: the slabs are shared among the threads (y_transform) */
-    fftw_iodim y = {n, nkx, nkx}, kx = {nkx, 1, 1};
-    fftw_complex *slab = (fftw_complex *)f->y_scratch;
-    fftw_plan_with_nthreads(1);
-    f->y_dft = fftw_plan_guru_dft(1, &y, 1, &kx, slab, slab, FFTW_FORWARD, flags);
-    fftw_plan_with_nthreads(threads);
+    FT_FFTW(iodim) y = {n, nkx, nkx}, kx = {nkx, 1, 1};
+    FT_FFTW(complex) *slab = (FT_FFTW(complex) *)f->y_scratch;
+    FT_FFTW(plan_with_nthreads)(1);
+    f->y_dft = FT_FFTW(plan_guru_dft)(1, &y, 1, &kx, slab, slab, FFTW_FORWARD, flags);
+    FT_FFTW(plan_with_nthreads)(threads);
     /* (z, x) of every plane, in FFTW's in-place r2c padding */
-    fftw_iodim fw[2] = {{nz, ny * px, ny * nkx}, {nx, 1, 1}}, fw_planes = {ny, px, nkx};
-    fftw_iodim bw[2] = {{nz, ny * nkx, ny * px}, {nx, 1, 1}}, bw_planes = {ny, nkx, px};
-    f->forward = fftw_plan_guru_dft_r2c(2, fw, 1, &fw_planes, scratch, (fftw_complex *)scratch,
-                                        flags);
-    f->backward = fftw_plan_guru_dft_c2r(2, bw, 1, &bw_planes, (fftw_complex *)scratch, scratch,
-                                         flags);
+    FT_FFTW(iodim) fw[2] = {{nz, ny * px, ny * nkx}, {nx, 1, 1}}, fw_planes = {ny, px, nkx};
+    FT_FFTW(iodim) bw[2] = {{nz, ny * nkx, ny * px}, {nx, 1, 1}}, bw_planes = {ny, nkx, px};
+    f->forward = FT_FFTW(plan_guru_dft_r2c)(2, fw, 1, &fw_planes, scratch,
+                                            (FT_FFTW(complex) *)scratch, flags);
+    f->backward = FT_FFTW(plan_guru_dft_c2r)(2, bw, 1, &bw_planes, (FT_FFTW(complex) *)scratch,
+                                             scratch, flags);
     return f->y_dft && f->forward && f->backward;
 }
 
@@ -91,16 +91,16 @@ ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort eff
     ft_fft_layout *L = &f->layout;
     ft_fft_serial_layout(L, n, n[1] / 2 + 1, ft_fft_field_doubles_mirror(n));
     L->mirror = 1;
-    double *scratch = ft_fft_alloc_field(f);
+    ft_real *scratch = ft_fft_alloc_field(f);
     if (!scratch) {
         st = ft_error_set(err, FT_ENOMEM, "out of memory for an FFT scratch field (%zu bytes)",
-                          L->field_doubles * sizeof(double));
-    } else if (!fftw_init_threads()) {
+                          L->field_doubles * sizeof(ft_real));
+    } else if (!FT_FFTW(init_threads)()) {
         st = ft_error_set(err, FT_EINVAL, "fftw_init_threads failed");
     } else {
-        fftw_plan_with_nthreads(threads);
+        FT_FFTW(plan_with_nthreads)(threads);
         int ok = plan(f, scratch, threads, ft_fft_planner_flags(effort));
-        fftw_plan_with_nthreads(1);
+        FT_FFTW(plan_with_nthreads)(1);
         if (!ok)
             st = ft_error_set(err, FT_EINVAL, "FFTW could not plan a %d x %d x %d half-box transform",
                               n[0], n[1], n[2]);
@@ -113,7 +113,7 @@ ft_status ft_fft_create_mirror(const int n[3], int threads, ft_ns_fft_effort eff
 }
 
 /* field ← s i field on every Fourier element (s = ±1): i (a + ib) = −b + ia. */
-static void times_i(const ft_fft_layout *L, double *field, double s)
+static void times_i(const ft_fft_layout *L, ft_real *field, double s)
 {
     const size_t n = L->field_doubles / 2;
     for (size_t m = 0; m < n; m++) {
@@ -125,22 +125,22 @@ static void times_i(const ft_fft_layout *L, double *field, double s)
 
 /* One z-slab (n + 1 planes of nkx complex pairs z, row stride nkx) through
  * the DCT-I or DST-I, using the scratch slab w (header comment). */
-static void y_slab(const ft_fft *f, double *slab, double *w, ft_fft_parity parity)
+static void y_slab(const ft_fft *f, ft_real *slab, ft_real *w, ft_fft_parity parity)
 {
     const int nkx = f->layout.nkx, n = f->layout.n[1] - 1;
     const size_t row = 2 * (size_t)nkx;
     const double *sn = f->y_sin, *cs = f->y_cos;
     const int odd = parity == FT_FFT_ODD;
     /* y_m into the scratch planes 0 .. n−1; DCT: G_1 into plane n */
-    double *g1 = w + (size_t)n * row;
+    ft_real *g1 = w + (size_t)n * row;
     for (size_t q = 0; q < row; q++) {
         const double z0 = slab[q], zn = slab[(size_t)n * row + q];
         w[q] = odd ? 0.0 : z0 + zn;
         g1[q] = z0 - zn;
     }
     for (int m = 1; m < n; m++) {
-        const double *a = slab + (size_t)m * row, *b = slab + (size_t)(n - m) * row;
-        double *y = w + (size_t)m * row;
+        const ft_real *a = slab + (size_t)m * row, *b = slab + (size_t)(n - m) * row;
+        ft_real *y = w + (size_t)m * row;
         const double s2 = 2.0 * sn[m], c2 = 2.0 * cs[m];
         if (odd)
             for (size_t q = 0; q < row; q++)
@@ -151,9 +151,9 @@ static void y_slab(const ft_fft *f, double *slab, double *w, ft_fft_parity parit
                 g1[q] += c2 * a[q];
             }
     }
-    fftw_execute_dft(f->y_dft, (fftw_complex *)w, (fftw_complex *)w);
+    FT_FFTW(execute_dft)(f->y_dft, (FT_FFTW(complex) *)w, (FT_FFTW(complex) *)w);
     /* the recurrences, plane by plane (k and n − k: Y_n is Y_0) */
-    double *out1 = slab + row; /* G_1 or S_1 */
+    ft_real *out1 = slab + row; /* G_1 or S_1 */
     if (odd) {
         for (size_t q = 0; q < row; q++) {
             slab[q] = 0.0;
@@ -167,10 +167,10 @@ static void y_slab(const ft_fft *f, double *slab, double *w, ft_fft_parity parit
         }
     }
     for (int k = 1; 2 * k <= n; k++) {
-        const double *yk = w + (size_t)k * row, *yl = w + (size_t)(n - k) * row;
-        double *even = slab + (size_t)(2 * k) * row;
-        const double *prev = slab + (size_t)(2 * k - 1) * row;
-        double *next = 2 * k + 1 <= n ? slab + (size_t)(2 * k + 1) * row : NULL;
+        const ft_real *yk = w + (size_t)k * row, *yl = w + (size_t)(n - k) * row;
+        ft_real *even = slab + (size_t)(2 * k) * row;
+        const ft_real *prev = slab + (size_t)(2 * k - 1) * row;
+        ft_real *next = 2 * k + 1 <= n ? slab + (size_t)(2 * k + 1) * row : NULL;
         for (size_t q = 0; q < row; q += 2) {
             /* h = (Y_k + Y_{n−k})/2,  d = (i/2)(Y_k − Y_{n−k}) */
             const double hr = 0.5 * (yk[q] + yl[q]), hi = 0.5 * (yk[q + 1] + yl[q + 1]);
@@ -200,32 +200,32 @@ static void y_slab(const ft_fft *f, double *slab, double *w, ft_fft_parity parit
  * the slabs (each its own scratch). The row padding (px − nx doubles) is
  * zeroed first: it rides along as the imaginary part of the last pair,
  * and junk there would reach the real part through the complex DFT. */
-static void y_transform(ft_fft *f, double *field, ft_fft_parity parity)
+static void y_transform(ft_fft *f, ft_real *field, ft_fft_parity parity)
 {
     const ft_fft_layout *L = &f->layout;
     const size_t slab = (size_t)L->n[1] * L->px;
     const int pad = L->px - L->n[0];
     FT_OMP(parallel for schedule(static) num_threads(f->y_threads))
     for (int k = 0; k < L->nz_local; k++) {
-        double *s = field + (size_t)k * slab;
+        ft_real *s = field + (size_t)k * slab;
         for (int j = 0; j < L->n[1]; j++)
-            memset(s + (size_t)j * L->px + L->n[0], 0, (size_t)pad * sizeof(double));
+            memset(s + (size_t)j * L->px + L->n[0], 0, (size_t)pad * sizeof(ft_real));
         y_slab(f, s, f->y_scratch + (size_t)ft_omp_thread() * slab, parity);
     }
 }
 
-void ft_fft_mirror_forward(ft_fft *f, double *field, ft_fft_parity parity)
+void ft_fft_mirror_forward(ft_fft *f, ft_real *field, ft_fft_parity parity)
 {
     y_transform(f, field, parity);
-    fftw_execute_dft_r2c(f->forward, field, (fftw_complex *)field);
+    FT_FFTW(execute_dft_r2c)(f->forward, field, (FT_FFTW(complex) *)field);
     if (parity == FT_FFT_ODD)
         times_i(&f->layout, field, -1.0);
 }
 
-void ft_fft_mirror_backward(ft_fft *f, double *field, ft_fft_parity parity)
+void ft_fft_mirror_backward(ft_fft *f, ft_real *field, ft_fft_parity parity)
 {
     if (parity == FT_FFT_ODD)
         times_i(&f->layout, field, 1.0);
-    fftw_execute_dft_c2r(f->backward, (fftw_complex *)field, field);
+    FT_FFTW(execute_dft_c2r)(f->backward, (FT_FFTW(complex) *)field, field);
     y_transform(f, field, parity);
 }

@@ -79,15 +79,15 @@ typedef struct {
 static slabs local_slabs(const int n[3], MPI_Comm comm)
 {
     slabs sl;
-    sl.alloc = fftw_mpi_local_size_3d_transposed(n[2], n[1], n[0] / 2 + 1, comm, &sl.n0,
+    sl.alloc = FT_FFTW_MPI(local_size_3d_transposed)(n[2], n[1], n[0] / 2 + 1, comm, &sl.n0,
                                                  &sl.start0, &sl.n1, &sl.start1);
     return sl;
 }
 
 size_t ft_fft_mpi_field_doubles(const int n[3], const ft_ns_comm *comm)
 {
-    fftw_init_threads();
-    fftw_mpi_init();
+    FT_FFTW(init_threads)();
+    FT_FFTW_MPI(init)();
     return 2u * (size_t)local_slabs(n, comm->comm).alloc;
 }
 
@@ -99,8 +99,8 @@ ft_status ft_fft_mpi_plan(ft_fft *f, const ft_ns_comm *comm, int threads, unsign
         return st; /* the same on every rank: nothing collective yet */
     /* Local failures before the first collective of our own are agreed on
      * over the caller's communicator (one reduction). */
-    int threads_ok = fftw_init_threads();
-    fftw_mpi_init();
+    int threads_ok = FT_FFTW(init_threads)();
+    FT_FFTW_MPI(init)();
     ft_fft_mpi *m = calloc(1, sizeof *m);
     int bad = !threads_ok || !m;
     MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_MAX, comm->comm);
@@ -148,18 +148,19 @@ ft_status ft_fft_mpi_plan(ft_fft *f, const ft_ns_comm *comm, int threads, unsign
                             "(at most min(nz, ny), best a divisor of both)",
                             n[2], n[1], m->size);
 
-    double *scratch = ft_fft_alloc_field(f);
+    ft_real *scratch = ft_fft_alloc_field(f);
     if (!scratch)
         st = ft_error_set(err, FT_ENOMEM, "out of memory for an FFT scratch field (%zu bytes)",
-                          L->field_doubles * sizeof(double));
+                          L->field_doubles * sizeof(ft_real));
     if ((st = ft_fft_mpi_agree(m, st, err)) != FT_OK)
         goto cleanup;
-    fftw_plan_with_nthreads(threads);
-    f->forward = fftw_mpi_plan_dft_r2c_3d(n[2], n[1], n[0], scratch, (fftw_complex *)scratch,
-                                          m->comm, flags | FFTW_MPI_TRANSPOSED_OUT);
-    f->backward = fftw_mpi_plan_dft_c2r_3d(n[2], n[1], n[0], (fftw_complex *)scratch, scratch,
-                                           m->comm, flags | FFTW_MPI_TRANSPOSED_IN);
-    fftw_plan_with_nthreads(1);
+    FT_FFTW(plan_with_nthreads)(threads);
+    f->forward = FT_FFTW_MPI(plan_dft_r2c_3d)(n[2], n[1], n[0], scratch,
+                                              (FT_FFTW(complex) *)scratch, m->comm,
+                                              flags | FFTW_MPI_TRANSPOSED_OUT);
+    f->backward = FT_FFTW_MPI(plan_dft_c2r_3d)(n[2], n[1], n[0], (FT_FFTW(complex) *)scratch,
+                                               scratch, m->comm, flags | FFTW_MPI_TRANSPOSED_IN);
+    FT_FFTW(plan_with_nthreads)(1);
     if (!f->forward || !f->backward)
         st = ft_error_set(err, FT_EINVAL,
                           "FFTW-MPI could not plan a %d x %d x %d transform over %d ranks", n[0],
@@ -181,14 +182,14 @@ void ft_fft_mpi_free(ft_fft_mpi *m)
     free(m);
 }
 
-void ft_fft_mpi_forward(ft_fft *f, double *field)
+void ft_fft_mpi_forward(ft_fft *f, ft_real *field)
 {
-    fftw_mpi_execute_dft_r2c(f->forward, field, (fftw_complex *)field);
+    FT_FFTW_MPI(execute_dft_r2c)(f->forward, field, (FT_FFTW(complex) *)field);
 }
 
-void ft_fft_mpi_backward(ft_fft *f, double *field)
+void ft_fft_mpi_backward(ft_fft *f, ft_real *field)
 {
-    fftw_mpi_execute_dft_c2r(f->backward, (fftw_complex *)field, field);
+    FT_FFTW_MPI(execute_dft_c2r)(f->backward, (FT_FFTW(complex) *)field, field);
 }
 
 void ft_fft_mpi_reduce(const ft_fft_mpi *m, double *v, int n, int take_max)

@@ -25,22 +25,25 @@
 /* ---- derived fields in solver units ------------------------------------- */
 
 /* Copy the unpadded local rows of physical field f into out. */
-static void copy_rows(const ft_fft_layout *L, const double *f, double *out)
+static void copy_rows(const ft_fft_layout *L, const ft_real *f, double *out)
 {
     for (int k = 0; k < L->nz_local; k++)
-        for (int j = 0; j < L->n[1]; j++)
-            memcpy(out + ((size_t)k * L->n[1] + j) * L->n[0],
-                   f + ((size_t)k * L->n[1] + j) * L->px, (size_t)L->n[0] * sizeof(double));
+        for (int j = 0; j < L->n[1]; j++) {
+            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
+            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
+            for (int i = 0; i < L->n[0]; i++)
+                dst[i] = src[i];
+        }
 }
 
 /* out ← Π̂ = −i kd·N̂ / |kd|² from work2 = FFT(N) (unnormalised, not yet
  * truncated): N̂ = D work2 / N; zero at k = 0 and on the discarded modes
  * (cfd/fields_output.h). */
-void ft_ns_pressure_hat(const ft_ns_solver *s, double *out)
+void ft_ns_pressure_hat(const ft_ns_solver *s, ft_real *out)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
-    double *const *nl = s->work2;
+    ft_real *const *nl = s->work2;
     const double norm = s->inv_points;
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         for (int i = 0; i < L->nkx; i++) {
@@ -62,13 +65,13 @@ void ft_ns_pressure_hat(const ft_ns_solver *s, double *out)
 }
 
 /* out ← i kd_axis û_comp: the Fourier coefficients of ∂u_comp/∂x_axis. */
-static void gradient_hat(const ft_ns_solver *s, int comp, int axis, double *out)
+static void gradient_hat(const ft_ns_solver *s, int comp, int axis, ft_real *out)
 {
     ft_ns_derivative_hat(s, s->uhat[comp], axis, 1.0, out);
 }
 
 /* Physical row (k, j) of a padded field. */
-static inline const double *prow(const ft_fft_layout *L, const double *f, int k, int j)
+static inline const ft_real *prow(const ft_fft_layout *L, const ft_real *f, int k, int j)
 {
     return f + ((size_t)k * L->n[1] + j) * L->px;
 }
@@ -78,7 +81,7 @@ static inline const double *prow(const ft_fft_layout *L, const double *f, int k,
 static void q_criterion(ft_ns_solver *s, double *q)
 {
     const ft_fft_layout *L = s->layout;
-    double *const *w1 = s->work1, *const *w2 = s->work2;
+    ft_real *const *w1 = s->work1, *const *w2 = s->work2;
     /* batch 1: A00 A11 A22 | A01 A10 A02 */
     for (int c = 0; c < 3; c++)
         gradient_hat(s, c, c, w1[c]);
@@ -93,7 +96,7 @@ static void q_criterion(ft_ns_solver *s, double *q)
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < ny; j++) {
-            const double *a00 = prow(L, w1[0], k, j), *a11 = prow(L, w1[1], k, j),
+            const ft_real *a00 = prow(L, w1[0], k, j), *a11 = prow(L, w1[1], k, j),
                          *a22 = prow(L, w1[2], k, j), *a01 = prow(L, w2[0], k, j),
                          *a10 = prow(L, w2[1], k, j);
             double *out = q + ((size_t)k * ny + j) * nx;
@@ -110,7 +113,7 @@ static void q_criterion(ft_ns_solver *s, double *q)
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < ny; j++) {
-            const double *a02 = prow(L, w2[2], k, j), *a20 = prow(L, w1[0], k, j),
+            const ft_real *a02 = prow(L, w2[2], k, j), *a20 = prow(L, w1[0], k, j),
                          *a12 = prow(L, w1[1], k, j), *a21 = prow(L, w1[2], k, j);
             double *out = q + ((size_t)k * ny + j) * nx;
             for (int i = 0; i < nx; i++)
@@ -149,7 +152,7 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
     if (L->mirror)
         return ft_error_set(err, FT_EINVAL, "cfd: field output needs the full box, not the half "
                                             "box of mirror_y (symmetry = none)");
-    const size_t bytes = L->field_doubles * sizeof(double);
+    const size_t bytes = L->field_doubles * sizeof(ft_real);
     ft_status st = FT_OK;
     s->work_ready = 0;
     /* 1. Π (into out->pressure for now) and the masks, from one
@@ -194,7 +197,7 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
             FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
             for (int k = 0; k < L->nz_local; k++)
                 for (int j = 0; j < ny; j++) {
-                    const double *u0 = prow(L, s->work1[0], k, j), *u1 = prow(L, s->work1[1], k, j),
+                    const ft_real *u0 = prow(L, s->work1[0], k, j), *u1 = prow(L, s->work1[1], k, j),
                                  *u2 = prow(L, s->work1[2], k, j);
                     double *p = out->pressure + ((size_t)k * ny + j) * nx;
                     for (int i = 0; i < nx; i++)

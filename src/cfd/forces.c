@@ -21,7 +21,7 @@ enum {
 
 /* Sums of one z-plane kb of the part's box into out[ACC_COUNT], moments
  * about x0; rows weighted by the mirror weight (grid.h) when `mirror`. */
-static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *const u[3],
+static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
                             int want_loads, double pen_dt, int kb, const double x0[3],
                             int mirror, double out[ACC_COUNT])
 {
@@ -79,7 +79,7 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *
  * bits at any thread count (an OpenMP reduction adds the threads' sums in
  * the order they finish). Falls back to one thread's order if the partial
  * array cannot be allocated. */
-static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, double *const u[3],
+static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
                           int want_loads, double pen_dt, double acc[ACC_COUNT])
 {
     const int cz = p->box.count[2];
@@ -165,7 +165,7 @@ static int derivative_weights(const ft_ns_part *p, double w[3])
     return 0;
 }
 
-void ft_ns_forces_compute(ft_ns_solver *s, double t, double *const u[3], int want_loads,
+void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const u[3], int want_loads,
                           double pen_dt)
 {
     double t_start = ft_fft_wtime();

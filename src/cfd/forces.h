@@ -34,7 +34,7 @@
  * the exact penalization of the coming step removes, per Δt,
  *   F_pen = ∫ (1 − e^{−χΔt/C_η}) (u − u_s) dV / Δt
  * (→ the explicit form as Δt/C_η → 0). Collective. */
-void ft_ns_forces_compute(ft_ns_solver *s, double t, double *const u[3], int want_loads,
+void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const u[3], int want_loads,
                           double pen_dt);
 
 #endif

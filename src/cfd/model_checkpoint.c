@@ -271,6 +271,28 @@ static void share_arrays(ft_ns_solver *s, int root, ft_cfd_run *r)
     }
 }
 
+/* Rank 0, after `path` was refused as another run's (FT_EINVAL): when the
+ * file is a checkpoint of another precision ([cfd] precision is part of
+ * the case identity), say that instead of "another case". */
+static void name_precision(const char *path, const ft_ns_solver *s, ft_error *err)
+{
+    ft_ckpt_reader *rd = NULL;
+    ft_error e;
+    int64_t precision = FT_NS_PRECISION_DOUBLE;
+    if (ft_ckpt_open_latest(path, 0, FT_CKPT_ANY_CASE, &rd, NULL, &e) == FT_OK &&
+        ft_ckpt_has(rd, "ns_u_hat_x") && /* a solver state; without ns_precision: double */
+        (!ft_ckpt_has(rd, "ns_precision") ||
+         ft_ckpt_get_int64(rd, "ns_precision", &precision, &e) == FT_OK) &&
+        precision != (int64_t)s->opt.precision && precision >= 0 &&
+        precision < FT_NS_PRECISION_COUNT)
+        ft_error_set(err, FT_EINVAL,
+                     "--resume: %s was written in %s precision, this run uses %s ([cfd] "
+                     "precision); resume with the same precision",
+                     ft_ckpt_reader_path(rd), ft_ns_precision_name((ft_ns_precision)precision),
+                     ft_ns_precision_name(s->opt.precision));
+    ft_ckpt_reader_close(&rd);
+}
+
 ft_status ft_cfd_checkpoint_read(const char *path, uint64_t hash, int max_cycles,
                                  ft_ns_solver *s, ft_cfd_run *r, ft_cfd_reserve_fn reserve,
                                  void *ctx, ft_cfd_fields_state *fs, char *notice,
@@ -287,8 +309,10 @@ ft_status ft_cfd_checkpoint_read(const char *path, uint64_t hash, int max_cycles
         st = ft_ckpt_open_latest(path, hash, 0, &rd, &why, err);
         if (st == FT_EIO)
             ft_error_prefix(err, "--resume: no checkpoint to resume from: ");
-        else if (st == FT_EINVAL)
+        else if (st == FT_EINVAL) {
             ft_error_prefix(err, "--resume: ");
+            name_precision(path, s, err);
+        }
         if (st == FT_OK && notice && notice_len) {
             if (why.code != FT_OK)
                 snprintf(notice, notice_len, "resuming from %s (%s was not usable: %s)",

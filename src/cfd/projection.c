@@ -3,7 +3,7 @@
 #include "cfd/projection.h"
 #include "cfd/omp.h"
 
-void ft_ns_normalise_truncate_project(const ft_ns_solver *s, double *const f[3])
+void ft_ns_normalise_truncate_project(const ft_ns_solver *s, ft_real *const f[3])
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
@@ -27,7 +27,7 @@ void ft_ns_normalise_truncate_project(const ft_ns_solver *s, double *const f[3])
     }
 }
 
-void ft_ns_divergence_hat(const ft_ns_solver *s, double *const f[3], double *out)
+void ft_ns_divergence_hat(const ft_ns_solver *s, ft_real *const f[3], ft_real *out)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
@@ -46,8 +46,8 @@ void ft_ns_divergence_hat(const ft_ns_solver *s, double *const f[3], double *out
     }
 }
 
-void ft_ns_curl_hat(const ft_ns_solver *s, double *const f[3], double *const out[3],
-                    double *const copy[3])
+void ft_ns_curl_hat(const ft_ns_solver *s, ft_real *const f[3], ft_real *const out[3],
+                    ft_real *const copy[3])
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;

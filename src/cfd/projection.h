@@ -41,8 +41,8 @@ static inline void ft_ns_curl_mode(const double k[3], const double re[3], const 
 /* out ← scale · i kd_axis f̂ for a Fourier field f (out must not alias f):
  * the coefficients of scale · ∂f/∂x_axis. Inline, so that a constant
  * scale (1.0: exact) folds into the loop. */
-static inline void ft_ns_derivative_hat(const ft_ns_solver *s, const double *f, int axis,
-                                        double scale, double *out)
+static inline void ft_ns_derivative_hat(const ft_ns_solver *s, const ft_real *f, int axis,
+                                        double scale, ft_real *out)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
@@ -63,14 +63,14 @@ static inline void ft_ns_derivative_hat(const ft_ns_solver *s, const double *f, 
  * no derivative acts). The solver keeps û inside D at all times: the
  * right-hand side is truncated too, so the modes outside stay zero and the
  * time step need not visit them. */
-void ft_ns_normalise_truncate_project(const ft_ns_solver *s, double *const f[3]);
+void ft_ns_normalise_truncate_project(const ft_ns_solver *s, ft_real *const f[3]);
 
 /* Scalar field out = i k · f (the divergence, in Fourier space). */
-void ft_ns_divergence_hat(const ft_ns_solver *s, double *const f[3], double *out);
+void ft_ns_divergence_hat(const ft_ns_solver *s, ft_real *const f[3], ft_real *out);
 
 /* out = i k × f (the curl, in Fourier space); out must not alias f.
  * copy (may be NULL) also receives f, in the same pass. */
-void ft_ns_curl_hat(const ft_ns_solver *s, double *const f[3], double *const out[3],
-                    double *const copy[3]);
+void ft_ns_curl_hat(const ft_ns_solver *s, ft_real *const f[3], ft_real *const out[3],
+                    ft_real *const copy[3]);
 
 #endif

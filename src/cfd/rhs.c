@@ -10,7 +10,7 @@
 
 /* work1 = src (unless it is work1), work2 = i k × src: the Fourier
  * coefficients of u and ω, ready for the inverse transforms. */
-static void velocity_and_vorticity_hat(ft_ns_solver *s, double *const src[3])
+static void velocity_and_vorticity_hat(ft_ns_solver *s, ft_real *const src[3])
 {
     ft_ns_curl_hat(s, src, s->work2, src[0] != s->work1[0] ? s->work1 : NULL);
 }
@@ -64,7 +64,8 @@ static int penalty_row(const ft_ns_solver *s, int k, int j, size_t row, double p
             continue;
         }
         for (int c = 0; c < 3; c++) {
-            const double *us = p->us[c] + off, *u = s->work1[c] + row + x0;
+            const double *us = p->us[c] + off;
+            const ft_real *u = s->work1[c] + row + x0;
             double *pc = pen + (size_t)c * nx + x0;
             for (int i = 0; i < cx; i++)
                 pc[i] -= chi[i] * inv_eta * (u[i] - us[i]);
@@ -84,7 +85,7 @@ static void nonlinear_pass(ft_ns_solver *s, double pen_dt, double umax[3], doubl
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const int nx = L->n[0], ny = L->n[1], nzl = L->nz_local, px = L->px;
-    double *const *u = s->work1, *const *w = s->work2;
+    ft_real *const *u = s->work1, *const *w = s->work2;
     const int sponge = s->sponge_on;
     const double inv_csp = sponge ? 1.0 / s->opt.c_sponge : 0.0;
     /* u x omega - 2 Omega x u = u x (omega + 2 Omega) (rotating frame) */
@@ -102,8 +103,8 @@ static void nonlinear_pass(ft_ns_solver *s, double pen_dt, double umax[3], doubl
                 s->nparts > 0 && pen_dt != 0.0 && penalty_row(s, k, j, row, pen_dt, pen, &xa, &xb);
             if (pen_dt > 0.0) {
                 for (int c = 0; c < 3; c++) {
-                    double *d = s->pen[c] + row;
-                    memset(d, 0, (size_t)nx * sizeof(double));
+                    ft_real *d = s->pen[c] + row;
+                    memset(d, 0, (size_t)nx * sizeof(ft_real));
                     for (int i = xa; penalized && i < xb; i++) {
                         d[i] = pen[(size_t)c * nx + i];
                         u[c][row + i] += d[i];
@@ -111,8 +112,8 @@ static void nonlinear_pass(ft_ns_solver *s, double pen_dt, double umax[3], doubl
                 }
                 penalized = 0; /* δ is not a rate: not added to the products */
             }
-            double *u0 = u[0] + row, *u1 = u[1] + row, *u2 = u[2] + row;
-            double *w0 = w[0] + row, *w1 = w[1] + row, *w2 = w[2] + row;
+            ft_real *u0 = u[0] + row, *u1 = u[1] + row, *u2 = u[2] + row;
+            ft_real *w0 = w[0] + row, *w1 = w[1] + row, *w2 = w[2] + row;
             const double sy = g->sponge[1][j], sz = g->sponge[2][L->z0 + k];
             const double chi_yz = sy > sz ? sy : sz;
             /* Plain comparisons, not fmax (a libm call without
@@ -154,7 +155,7 @@ void ft_ns_rhs_finish(ft_ns_solver *s)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_rhs_view v = ft_ns_rhs_view_of(s);
-    double *const out[3] = {s->work2[0], s->work2[1], s->work2[2]};
+    ft_real *const out[3] = {s->work2[0], s->work2[1], s->work2[2]};
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         for (int i = 0; i < L->nkx; i++) {
             size_t m = 2 * (row + i);
@@ -168,7 +169,7 @@ void ft_ns_rhs_finish(ft_ns_solver *s)
     }
 }
 
-ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_error *err)
+ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, ft_real *const src[3], ft_error *err)
 {
     s->rhs_count++;
     if (!(s->work_ready && src[0] == s->uhat[0]))
@@ -205,7 +206,7 @@ ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double p
     return FT_OK;
 }
 
-ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, double *const src[3], int want_loads,
+ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, ft_real *const src[3], int want_loads,
                                ft_error *err)
 {
     ft_status st = ft_ns_rhs_prepare(s, t, src, err);
@@ -214,7 +215,7 @@ ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, double *const src[3], 
     return st;
 }
 
-ft_status ft_ns_rhs(ft_ns_solver *s, double t, double *const src[3], int want_loads,
+ft_status ft_ns_rhs(ft_ns_solver *s, double t, ft_real *const src[3], int want_loads,
                     ft_error *err)
 {
     ft_status st = ft_ns_rhs_transforms(s, t, src, want_loads, err);

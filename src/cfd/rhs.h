@@ -27,7 +27,7 @@
  * otherwise. Sets s->umax = max |u_a| of src. FT_EDIVERGE when src is not
  * finite; provider errors pass through. 6 (9 with a sponge) transforms.
  * Collective. */
-ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, double *const src[3], int want_loads,
+ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, ft_real *const src[3], int want_loads,
                                ft_error *err);
 
 /* ft_ns_rhs_transforms in two halves, for a step that chooses Δt from the
@@ -38,7 +38,7 @@ ft_status ft_ns_rhs_transforms(ft_ns_solver *s, double t, double *const src[3], 
  * increment δ goes to s->pen (its FFT, unnormalised) instead of N̂, with
  * the loads taken from it (forces.h). Collective. */
 #define FT_NS_PEN_EXPLICIT (-1.0)
-ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, double *const src[3], ft_error *err);
+ft_status ft_ns_rhs_prepare(ft_ns_solver *s, double t, ft_real *const src[3], ft_error *err);
 ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double pen_dt,
                              ft_error *err);
 
@@ -46,8 +46,8 @@ ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double p
  * compiler need not reload it after every store into a field. */
 typedef struct {
     const double *kd[3], *keep[3];
-    const double *nl[3]; /* work2: FFT(u × ω + penalty) */
-    const double *g[3];  /* work1: FFT(g), with a sponge */
+    const ft_real *nl[3]; /* work2: FFT(u × ω + penalty) */
+    const ft_real *g[3];  /* work1: FFT(g), with a sponge */
     double norm;
     int sponge;
 } ft_ns_rhs_view;
@@ -113,7 +113,7 @@ void ft_ns_rhs_finish(ft_ns_solver *s);
 
 /* N̂(src, t) into s->work2: ft_ns_rhs_transforms, then ft_ns_rhs_finish.
  * Collective. */
-ft_status ft_ns_rhs(ft_ns_solver *s, double t, double *const src[3], int want_loads,
+ft_status ft_ns_rhs(ft_ns_solver *s, double t, ft_real *const src[3], int want_loads,
                     ft_error *err);
 
 #endif

@@ -45,6 +45,18 @@ const char *ft_ns_fft_effort_name(ft_ns_fft_effort e)
     }
 }
 
+const char *ft_ns_precision_name(ft_ns_precision p)
+{
+    switch (p) {
+    case FT_NS_PRECISION_DOUBLE:
+        return "double";
+    case FT_NS_PRECISION_SINGLE:
+        return "single";
+    default:
+        return NULL;
+    }
+}
+
 const char *ft_ns_scheme_name(ft_ns_scheme sc)
 {
     switch (sc) {
@@ -85,6 +97,9 @@ ft_status ft_ns_options_check(const ft_ns_options *o, ft_error *err)
                             o->c_eta);
     if (o->scheme < FT_NS_SCHEME_AB2 || o->scheme >= FT_NS_SCHEME_COUNT)
         return ft_error_set(err, FT_EINVAL, "cfd: unknown time scheme %d", (int)o->scheme);
+    if (o->precision < FT_NS_PRECISION_DOUBLE || o->precision >= FT_NS_PRECISION_COUNT)
+        return ft_error_set(err, FT_EINVAL, "cfd: unknown precision %d (double or single)",
+                            (int)o->precision);
     if (!positive(o->cfl) || o->cfl > 2.0)
         return ft_error_set(err, FT_ERANGE, "cfd: cfl = %g must be in (0, 2]", o->cfl);
     if (!positive(o->dt_max))
@@ -138,7 +153,7 @@ ft_status ft_ns_options_check(const ft_ns_options *o, ft_error *err)
     return ft_fft_check_comm(o->comm, o->threads, err);
 }
 
-void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3])
+void ft_ns_impose_mean(const ft_ns_solver *s, double t, ft_real *const f[3])
 {
     const ft_fft_layout *L = s->layout;
     if (!s->opt.impose_mean_flow || L->slow0 != 0 || L->n_slow_local < 1)
@@ -162,7 +177,8 @@ void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3])
  * 2 (nx/2 + 1) ny nz_local doubles (with MPI, FFTW's local allocation,
  * which may exceed the slab by a little): 96 (1 + 2/nx) bytes per grid point,
  * plus per-axis tables and per-thread penalty rows; the split scheme adds
- * three fields for its penalization increment (15 in all).
+ * three fields for its penalization increment (15 in all). Single
+ * precision: floats, half the field bytes (the tables stay double).
  * Parts add 4 doubles per point of their largest box (ft_ns_add_part).
  */
 enum { FIELDS = 12, AXIS_TABLES = 5 };
@@ -174,7 +190,10 @@ static size_t field_bytes(const ft_ns_options *opt)
     size_t fields = FIELDS + (opt->scheme == FT_NS_SCHEME_AB2_SPLIT ? 3 : 0);
     size_t doubles = opt->mirror_y ? ft_fft_field_doubles_mirror(opt->n)
                                    : ft_fft_field_doubles(opt->n, opt->comm);
-    return fields * doubles * sizeof(double);
+    /* the options' precision, not this build's ft_real: both builds and
+     * the estimate before ft_ns_create give the same number */
+    size_t value = opt->precision == FT_NS_PRECISION_SINGLE ? sizeof(float) : sizeof(double);
+    return fields * doubles * value;
 }
 
 ft_status ft_ns_memory_estimate(const ft_ns_options *opt, size_t *bytes, ft_error *err)
@@ -199,6 +218,10 @@ ft_status ft_ns_create(const ft_ns_options *opt, ft_ns_solver **out, ft_error *e
     ft_status st = ft_ns_options_check(opt, err);
     if (st != FT_OK)
         return st;
+    if ((int)opt->precision != FT_NS_BUILD_PRECISION) /* cfd/precision.c chose the build */
+        return ft_error_set(err, FT_EINVAL, "cfd: a %s-precision solver asked of the %s build",
+                            ft_ns_precision_name(opt->precision),
+                            FT_NS_BUILD_PRECISION ? "single" : "double");
     size_t need = 0;
     if ((st = ft_ns_memory_estimate(opt, &need, err)) != FT_OK)
         return st;
@@ -292,7 +315,7 @@ ft_status ft_ns_set_velocity(ft_ns_solver *s, ft_ns_velocity_fn fn, void *ctx, f
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const int nx = L->n[0], ny = L->n[1], nzl = L->nz_local, px = L->px;
-    double *const *u = s->work1; /* s->uhat stays intact on failure */
+    ft_real *const *u = s->work1; /* s->uhat stays intact on failure */
     s->work_ready = 0;
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < nzl; k++)
@@ -317,7 +340,7 @@ ft_status ft_ns_set_velocity(ft_ns_solver *s, ft_ns_velocity_fn fn, void *ctx, f
         return ft_error_set(err, FT_EINVAL, "cfd: the initial velocity is not finite");
     for (int c = 0; c < 3; c++) {
         ft_fft_forward_parity(s->fft, u[c], ft_ns_polar(c));
-        memcpy(s->uhat[c], u[c], L->field_doubles * sizeof(double));
+        memcpy(s->uhat[c], u[c], L->field_doubles * sizeof(ft_real));
     }
     ft_ns_normalise_truncate_project(s, s->uhat);
     ft_ns_impose_mean(s, s->t, s->uhat);

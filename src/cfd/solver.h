@@ -11,7 +11,8 @@
  *   mask_ellipsoid.c  the ellipsoid/sphere mask provider
  *   diagnostics.c energy, dissipation, divergence, field output
  *
- * Fields: every vector field is three scalar fields allocated by the FFT
+ * Fields: every vector field is three scalar fields of ft_real (cfd/real.h:
+ * double, or float in the single-precision build) allocated by the FFT
  * layer, used in place: as real values in physical space or as complex
  * Fourier coefficients (fft.h gives both layouts).
  *   uhat   the state: Fourier coefficients of u, normalised (û = FFT(u)/N)
@@ -28,6 +29,7 @@
 #define FT_CFD_SOLVER_H
 
 #include <math.h>
+#include <stddef.h>
 
 #include "cfd/fft.h"
 #include "cfd/grid.h"
@@ -57,13 +59,13 @@ typedef struct {
 } ft_ns_part;
 
 struct ft_ns_solver {
-    ft_ns_options opt;
+    ft_ns_options opt;   /* first: cfd/precision.c reads opt.precision    */
     ft_fft *fft;
     const ft_fft_layout *layout;
     ft_ns_grid grid;
     int sponge_on;
-    double *uhat[3], *nprev[3], *work1[3], *work2[3];
-    double *pen[3];      /* AB2_SPLIT: the step's penalization increment δ
+    ft_real *uhat[3], *nprev[3], *work1[3], *work2[3];
+    ft_real *pen[3];      /* AB2_SPLIT: the step's penalization increment δ
                             (physical, then its FFT); NULL with AB2      */
     double inv_points;   /* 1 / (nx ny nz): the transforms' normalisation */
     int work_ready;      /* work1, work2 hold û, ω̂ of the current state   */
@@ -86,6 +88,9 @@ struct ft_ns_solver {
     double mask_seconds, force_seconds, step_seconds;
 };
 
+_Static_assert(offsetof(struct ft_ns_solver, opt) == 0,
+               "cfd/precision.c reads a solver's precision from its first member");
+
 /* Fraction of the slip u − u_s that the split scheme's exact penalization
  * removes over Δt at a point with x = χΔt/C_η: 1 − e^{−x} (expm1 keeps it
  * accurate for small x, where it tends to the explicit x). */
@@ -98,6 +103,6 @@ static inline ft_fft_parity ft_ns_polar(int c) { return c == 1 ? FT_FFT_ODD : FT
 static inline ft_fft_parity ft_ns_axial(int c) { return c == 1 ? FT_FFT_EVEN : FT_FFT_ODD; }
 
 /* Impose û(k = 0) = u_∞(t) on field f when the options ask for it. */
-void ft_ns_impose_mean(const ft_ns_solver *s, double t, double *const f[3]);
+void ft_ns_impose_mean(const ft_ns_solver *s, double t, ft_real *const f[3]);
 
 #endif

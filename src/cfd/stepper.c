@@ -149,18 +149,18 @@ static void adams_bashforth_update(ft_ns_solver *s, double b10, double b11, int 
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const ft_ns_rhs_view v = ft_ns_rhs_view_of(s);
-    double *const uh[3] = {s->uhat[0], s->uhat[1], s->uhat[2]};
-    double *const np[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
-    double *const w1[3] = {s->work1[0], s->work1[1], s->work1[2]};
-    double *const w2[3] = {s->work2[0], s->work2[1], s->work2[2]};
+    ft_real *const uh[3] = {s->uhat[0], s->uhat[1], s->uhat[2]};
+    ft_real *const np[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
+    ft_real *const w1[3] = {s->work1[0], s->work1[1], s->work1[2]};
+    ft_real *const w2[3] = {s->work2[0], s->work2[1], s->work2[2]};
     const double *const ex = g->decay[0], *const ey = g->decay[1], *const ez = g->decay[2];
     const double *const kx = g->kd[0], *const ky = g->kd[1], *const kz_ = g->kd[2];
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         const double eyz = ey[jy] * ez[kz];
         const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
         for (int c = 0; c < 3; c++) {
-            memset(w1[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
-            memset(w2[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(double));
+            memset(w1[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(ft_real));
+            memset(w2[c] + 2 * (row + kept), 0, 2 * (size_t)(L->nkx - kept) * sizeof(ft_real));
         }
         for (int i = 0; i < kept; i++) {
             size_t m = 2 * (row + i);
@@ -201,8 +201,8 @@ static void heun_predict(ft_ns_solver *s, double dt)
     const ft_ns_grid *g = &s->grid;
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         for (int c = 0; c < 3; c++) {
-            const double *u = s->uhat[c] + 2 * row, *nn = s->work2[c] + 2 * row;
-            double *star = s->work1[c] + 2 * row, *np = s->nprev[c] + 2 * row;
+            const ft_real *u = s->uhat[c] + 2 * row, *nn = s->work2[c] + 2 * row;
+            ft_real *star = s->work1[c] + 2 * row, *np = s->nprev[c] + 2 * row;
             for (int i = 0; i < 2 * L->nkx; i++) {
                 double e = decay(g, i / 2, jy, kz);
                 star[i] = e * (u[i] + dt * nn[i]);
@@ -219,8 +219,8 @@ static void heun_correct(ft_ns_solver *s, double dt)
     const ft_ns_grid *g = &s->grid;
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         for (int c = 0; c < 3; c++) {
-            double *u = s->uhat[c] + 2 * row;
-            const double *ns = s->work2[c] + 2 * row, *np = s->nprev[c] + 2 * row;
+            ft_real *u = s->uhat[c] + 2 * row;
+            const ft_real *ns = s->work2[c] + 2 * row, *np = s->nprev[c] + 2 * row;
             for (int i = 0; i < 2 * L->nkx; i++)
                 u[i] = decay(g, i / 2, jy, kz) * u[i] + 0.5 * dt * (np[i] + ns[i]);
         }

@@ -71,11 +71,12 @@
 #include "flaptrim/ns_io.h"
 
 /* out ← −ν kd² û_c: the Fourier coefficients of ν ∇²u_c. */
-static void laplacian_hat(const ft_ns_solver *s, int c, double *out)
+static void laplacian_hat(const ft_ns_solver *s, int c, ft_real *out)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
-    const double nu = s->opt.nu, *u = s->uhat[c];
+    const double nu = s->opt.nu;
+    const ft_real *u = s->uhat[c];
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
         for (int i = 0; i < L->nkx; i++) {
@@ -89,11 +90,11 @@ static void laplacian_hat(const ft_ns_solver *s, int c, double *out)
 }
 
 /* out (unpadded local layout) ← sign · f (physical, padded) [+ out when add]. */
-static void store_rows(const ft_fft_layout *L, const double *f, double sign, int add, double *out)
+static void store_rows(const ft_fft_layout *L, const ft_real *f, double sign, int add, double *out)
 {
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {
-            const double *src = f + ((size_t)k * L->n[1] + j) * L->px;
+            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
             double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
             for (int i = 0; i < L->n[0]; i++)
                 dst[i] = add ? dst[i] + sign * src[i] : sign * src[i];
@@ -109,8 +110,8 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
         if (!pressure[c] || !viscous[c])
             return ft_error_set(err, FT_EINVAL, "cfd: split_density needs six output arrays");
     const ft_fft_layout *L = s->layout;
-    const size_t bytes = L->field_doubles * sizeof(double);
-    double *const *w1 = s->work1, *const *w2 = s->work2;
+    const size_t bytes = L->field_doubles * sizeof(ft_real);
+    ft_real *const *w1 = s->work1, *const *w2 = s->work2;
     s->work_ready = 0;
     /* 1. Π̂ from one right-hand side at the current time (its load-history
      *    entry at t is the one the next step records again: the run's
@@ -130,7 +131,7 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
         memcpy(w1[c], s->uhat[c], bytes);
         ft_fft_backward_parity(s->fft, w1[c], ft_ns_polar(c));
     }
-    double *e = w2[0];
+    ft_real *e = w2[0];
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {

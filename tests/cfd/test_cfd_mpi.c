@@ -58,6 +58,9 @@
 #include "flaptrim/cfd_mpi.h"
 
 static const double TOL = 1e-12;
+/* Single precision (ft_ns_options.precision): the same argument with the
+ * float unit round-off 2^-24 for the double one 2^-53, so TOL 2^29. */
+static const double TOL_SINGLE = 1e-12 * 536870912.0;
 
 static int world_rank, world_size;
 
@@ -177,6 +180,7 @@ typedef struct {
     int world_threads;
     int nparts;
     ft_ns_ellipsoid parts[MAX_PARTS];
+    ft_ns_precision precision;
 } test_case;
 
 /* A smooth field with modes along every axis and no symmetry, in the
@@ -227,6 +231,7 @@ static void run_case(const test_case *tc, const ft_ns_comm *comm, int threads, r
     o.mean_flow_fn = tc->mean_flow ? mean_flow : NULL;
     o.threads = threads;
     o.comm = comm;
+    o.precision = tc->precision;
     ft_error err;
     ft_ns_solver *s = NULL;
     if (ft_ns_create(&o, &s, &err) != FT_OK)
@@ -395,8 +400,9 @@ static void run_and_compare(const test_case *tc)
     run_case(tc, &c_self, 1, &self);
     char what[128];
     snprintf(what, sizeof what, "%s, 1 MPI rank vs serial", tc->name);
+    const double tol = tc->precision == FT_NS_PRECISION_SINGLE ? TOL_SINGLE : TOL;
     double e_self = compare(what, tc, &self, &serial);
-    assert_true(e_self < TOL);
+    assert_true(e_self < tol);
     if (world_size > 1) {
         double t0 = MPI_Wtime();
         run_case(tc, &c_world, tc->world_threads, &world);
@@ -409,7 +415,7 @@ static void run_and_compare(const test_case *tc)
             print_message("%s: %d steps on %d ranks in %.2f s; rank 0 owns z-planes %d..%d\n",
                           tc->name, tc->steps, world_size, seconds, world.grid.z0,
                           world.grid.z0 + world.grid.nz_local - 1);
-        assert_true(e_world < TOL);
+        assert_true(e_world < tol);
         record_free(&world);
     } else if (world_rank == 0) {
         print_message("%s: one rank only (run under mpiexec -n 2): the 2-rank comparison is "
@@ -421,13 +427,14 @@ static void run_and_compare(const test_case *tc)
 }
 
 /* Case A: 32³, a sphere moving through the fluid and a turning ellipsoid,
- * both across the plane z = π where the two slabs meet. */
-static void test_sphere_32(void **state)
+ * both across the plane z = π where the two slabs meet; in double and in
+ * single precision (FFTW's float library, fftwf_mpi on the ranks). */
+static void sphere_32(ft_ns_precision precision)
 {
-    (void)state;
     test_case tc;
     memset(&tc, 0, sizeof tc);
-    tc.name = "sphere 32^3";
+    tc.name = precision == FT_NS_PRECISION_SINGLE ? "sphere 32^3 (single)" : "sphere 32^3";
+    tc.precision = precision;
     for (int a = 0; a < 3; a++) {
         tc.n[a] = 32;
         tc.length[a] = 2.0 * M_PI;
@@ -455,6 +462,18 @@ static void test_sphere_32(void **state)
     e->omega[1] = 4.0;
     e->omega[2] = 6.0;
     run_and_compare(&tc);
+}
+
+static void test_sphere_32(void **state)
+{
+    (void)state;
+    sphere_32(FT_NS_PRECISION_DOUBLE);
+}
+
+static void test_sphere_32_single(void **state)
+{
+    (void)state;
+    sphere_32(FT_NS_PRECISION_SINGLE);
 }
 
 /* Case B: anisotropic grid and box, uneven slabs, sponge, imposed mean
@@ -611,6 +630,7 @@ int main(int argc, char **argv)
         const struct CMUnitTest tests[] = {
             cmocka_unit_test(test_fft_mode_placement),
             cmocka_unit_test(test_sphere_32),
+            cmocka_unit_test(test_sphere_32_single),
             cmocka_unit_test(test_anisotropic),
             cmocka_unit_test(test_failure_on_one_rank),
             cmocka_unit_test(test_rank_without_planes),
