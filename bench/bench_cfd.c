@@ -1,7 +1,7 @@
 /* bench_cfd: cost of a Navier–Stokes time step, against the FFTs it does.
  *
  *   bench_cfd [n=64] [threads=1] [steps=10] [parts=insect|none] [plan=measure|estimate]
- *             [fft=serial|mpi] [scheme=ab2|ab2_split]
+ *             [fft=serial|mpi] [scheme=ab2|ab2_split] [precision=double|single]
  *   mpiexec -n RANKS bench_cfd ...     (built with FLAPTRIM_MPI)
  *
  * An n³ grid in a box of 4 (wing length R = 1), viscosity of Re = 100,
@@ -20,7 +20,9 @@
  * MPI_COMM_WORLD (FFTW-MPI slabs, `threads` threads per rank); times are
  * the slowest rank's, memory the sum over the ranks. One rank runs the
  * serial backend, as in a build without MPI, unless fft=mpi asks for the
- * MPI backend on one rank (to see what the transposed layout costs). */
+ * MPI backend on one rank (to see what the transposed layout costs).
+ * precision=single runs the single-precision solver (FFTW's float
+ * library): its FFT s/step is the float floor. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,9 +111,10 @@ int main(int argc, char **argv)
     int measure = !(argc > 5 && strcmp(argv[5], "estimate") == 0);
     int mpi_backend = ranks > 1 || (argc > 6 && strcmp(argv[6], "mpi") == 0);
     int split = argc > 7 && strcmp(argv[7], "ab2_split") == 0;
+    int single = argc > 8 && strcmp(argv[8], "single") == 0;
     if (n < 8 || threads < 1 || steps < 1) {
         fprintf(stderr, "usage: bench_cfd [n>=8] [threads>=1] [steps>=1] [insect|none] "
-                        "[measure|estimate] [serial|mpi] [ab2|ab2_split]\n");
+                        "[measure|estimate] [serial|mpi] [ab2|ab2_split] [double|single]\n");
         return finish(2);
     }
 #ifndef FT_BENCH_MPI
@@ -133,6 +136,7 @@ int main(int argc, char **argv)
     o.c_sponge = 0.1;
     o.cfl = 0.2;
     o.scheme = split ? FT_NS_SCHEME_AB2_SPLIT : FT_NS_SCHEME_AB2;
+    o.precision = single ? FT_NS_PRECISION_SINGLE : FT_NS_PRECISION_DOUBLE;
     o.impose_mean_flow = 1;
     o.mean_flow[0] = 0.3;
     o.threads = threads;
@@ -176,9 +180,9 @@ int main(int argc, char **argv)
     double step = t[0], fft = t[1], mask = t[2], force = t[3];
     double ffts = (double)(b.fft_count - a.fft_count) / steps;
     if (rank == 0) {
-        printf("n=%d ranks=%d threads=%d parts=%s plan=%s steps=%d fft=%s\n", n, ranks, threads,
-               insect ? "insect" : "none", measure ? "measure" : "estimate", steps,
-               mpi_backend ? "mpi" : "serial");
+        printf("n=%d ranks=%d threads=%d parts=%s plan=%s steps=%d fft=%s precision=%s\n", n,
+               ranks, threads, insect ? "insect" : "none", measure ? "measure" : "estimate", steps,
+               mpi_backend ? "mpi" : "serial", single ? "single" : "double");
         printf("  step        %10.4f s   %8.2f ns per point\n", step, 1e9 * step / points);
         printf("  FFTs        %10.4f s   (%.0f transforms, %.2f ms each)  step/FFT = %.2f\n", fft,
                ffts, 1e3 * fft / ffts, step / fft);

@@ -17,6 +17,7 @@ run_bad section '[wings]\nlength = 3 mm\n' "section.ini:1" wings
 run_bad syntax '[wing\nlength = 3 mm\n' "syntax.ini:1"
 run_bad badenum '[wing]\nplanform = hexagon\n' "badenum.ini:2" planform drosophila
 run_bad duplicate '[wing]\nlength = 3 mm\nlength = 4 mm\n' "duplicate.ini:3" length
+run_bad badprecision '[cfd]\nprecision = quad\n' "badprecision.ini:2" cfd.precision "double, single"
 expect_status 2 "$FT" qs "$TMP/does_not_exist.ini" -o "$TMP/out_missing"
 expect_err "does_not_exist.ini"
 printf '[wing]\nlength = 3 mm\n' >"$TMP/good.ini"
@@ -32,4 +33,8 @@ expect_status 2 "$FT" frobnicate "$TMP/good.ini"
 expect_status 0 "$FT" qs --help
 expect_status 0 "$FT" --help
 [ -z "$(ls -A "$TMP/out_set" 2>/dev/null)" ] || fail "output written on bad --set"
+expect_status 2 "$FT" cfd "$SRC/examples/drosophila.ini" -o "$TMP/out_prec" --set cfd.precision=half
+expect_err "--set cfd.precision=half"
+expect_err "double, single"
+[ -z "$(ls -A "$TMP/out_prec" 2>/dev/null)" ] || fail "output written on a bad cfd.precision"
 finish

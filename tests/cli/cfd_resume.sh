@@ -2,7 +2,8 @@
 # by [cfd] stop_after_steps) and resumed writes the same cycles.csv,
 # cfd_history.csv, span_loads.csv, summary.json (but its wall times) and
 # field files as the run that was never stopped; nothing but the checkpoint
-# is written by the stopped run; another case's checkpoint is refused;
+# is written by the stopped run; another case's checkpoint is refused, and
+# so is one of the other precision ([cfd] precision);
 # SIGINT stops a run with a checkpoint and exit status 4.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
@@ -27,6 +28,12 @@ done
 # another case's checkpoint is refused, and touches nothing
 expect_status 2 "$FT" cfd "$ex" -o "$TMP/part" "${tiny[@]}" --resume --set cfd.c_eta=0.003
 expect_err "another case"
+[ ! -e "$TMP/part/summary.json" ] || fail "a refused resume wrote summary.json"
+
+# a checkpoint of the other precision is refused, naming it, and touches nothing
+expect_status 2 "$FT" cfd "$ex" -o "$TMP/part" "${tiny[@]}" --resume --set cfd.precision=single
+expect_err "written in double precision, this run uses single"
+expect_err "[cfd] precision"
 [ ! -e "$TMP/part/summary.json" ] || fail "a refused resume wrote summary.json"
 
 # resumed: the same outputs as the whole run
