@@ -234,6 +234,7 @@ typedef struct {
      * distance to the periodic images per axis [R] */
     double origin[3], clearance[3][2], min_clearance, image_gap[3];
     int half_box;              /* solved on the half box (symmetry)       */
+    ft_ns_precision precision; /* of the solver's fields ([cfd] precision) */
     char symmetry[320];        /* which box and why, for the user         */
     ft_ns_grid_info grid;
     ft_ns_stats stats;

@@ -102,7 +102,7 @@ typedef enum {
 const char *ft_ns_scheme_name(ft_ns_scheme s);
 
 /* Floating-point type of the solver's grid-sized fields (docs/theory.md
- * §10, "Single precision"): DOUBLE (the default) or SINGLE, in which the
+ * §10.11): DOUBLE (the default) or SINGLE, in which the
  * state û, the carried right-hand side, the work arrays and the split
  * scheme's increment are float and the transforms FFTW's float library
  * (half the bytes of those fields; round-off ~6e-8 relative per operation

@@ -399,7 +399,7 @@ static const ft_case_key table[] = {
      ENUM(scheme, FT_NS_SCHEME_COUNT), CASE_FIELD(cfd.scheme)},
     {INFO("cfd", "precision", "", "single", "double", "double|single",
           "Floating point of the solver's fields and FFTs: single halves their memory; loads, "
-          "sums and outputs stay double (docs/theory.md 10.6)."),
+          "sums and outputs stay double (docs/theory.md 10.11)."),
      ENUM(precision, FT_NS_PRECISION_COUNT), CASE_FIELD(cfd.precision)},
     {INFO("cfd", "symmetry", "", "none", "auto", "auto|none",
           "auto: a case mirror-symmetric about the body x-z plane (no turn, no sideslip, equal "

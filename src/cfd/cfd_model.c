@@ -714,6 +714,7 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
     ft_ns_options so;
     ft_cfd_solver_options(&q->opt, in, &so);
     so.mirror_y = q->half_box;
+    q->run.precision = so.precision;
     ft_ns_solver *s = NULL;
     run_control rc;
     memset(&rc, 0, sizeof rc);

@@ -45,6 +45,11 @@ uint64_t ft_cfd_model_hash(const ft_cfd_options *o, const ft_ns_options *so,
     h = mix(h, so->mean_flow, 3);
     h = mix(h, so->frame_rotation, 3);
     h = mix_int(h, so->impose_mean_flow);
+    /* single precision is another trajectory (to round-off): another run,
+     * so a warm start takes its flow and a resume is refused; double runs
+     * keep the identity they had before the option existed */
+    if (so->precision != FT_NS_PRECISION_DOUBLE)
+        h = mix_int(h, 1000 + so->precision);
     h = mix(h, o->origin, 3);
     const double mv[] = {o->thickness, o->smoothing};
     h = mix(h, mv, 2);

@@ -36,7 +36,8 @@ typedef struct {
 
 /* The checkpoint identity of a run: o->case_hash mixed with the solver
  * options that shape the trajectory (grid, box, ν, C_η, CFL, Δt limits,
- * sponge, free stream, frame rotation), the model options (origin,
+ * sponge, free stream, frame rotation, the precision when single), the
+ * model options (origin,
  * thickness, smoothing, body, field phases: they set time steps), the
  * kinematics, wing length, hinges, body, and the part count. Threads,
  * output paths, cycle limits and tolerances are left out. */

@@ -8,7 +8,7 @@
  * which gives the single build's global symbols a suffix _f and the
  * solver's entry points a suffix _d or _f; precision.c defines the entry
  * points of flaptrim/ns.h and the private headers once, choosing the build
- * by the solver's own options (docs/theory.md §10, "Single precision").
+ * by the solver's own options (docs/theory.md §10.11).
  *
  * What is ft_real: the fields of the FFT layer (fft.h: every scalar field,
  * physical or Fourier) and nothing else. The per-axis tables, the parts'

@@ -243,6 +243,7 @@ static cJSON *run_json(const ft_cfd_run *run)
     cJSON_AddBoolToObject(o, "periodic", run->periodic);
     cJSON_AddNumberToObject(o, "ranks", run->grid.ranks);
     cJSON_AddBoolToObject(o, "half_box", run->half_box);
+    cJSON_AddStringToObject(o, "precision", ft_ns_precision_name(run->precision));
     cJSON_AddNumberToObject(o, "wall_time_s", run->wall_seconds);
     cJSON_AddNumberToObject(o, "fft_time_s", run->stats.fft_seconds);
     return o;

@@ -1,5 +1,5 @@
 /* Single precision of the Navier–Stokes solver (ft_ns_options.precision,
- * [cfd] precision; docs/theory.md §10.6): exact decaying flows with
+ * [cfd] precision; docs/theory.md §10.11): exact decaying flows with
  * single-precision tolerances, the memory it saves, single against double
  * cycle-mean loads of the baseline hover through the CFD model (full box,
  * half box, both schemes, two threads), a single-precision resume bit for
@@ -238,6 +238,7 @@ static ft_cfd_options model_options(const char *tag, cfd_probe *pr, ft_ns_precis
     o.periodic_tol = 1e-9;
     o.case_hash = 4321;
     o.precision = precision;
+    o.scheme = FT_NS_SCHEME_AB2_SPLIT; /* 220 steps for the two cycles (ab2: 1120) */
     snprintf(o.checkpoint_path, sizeof o.checkpoint_path, "%s/%s.h5", SCRATCH, tag);
     o.progress = cfd_progress_probe;
     o.progress_ctx = pr;
@@ -287,6 +288,19 @@ static void test_model_resume_single(void **state)
     print_message("resume in double: %s\n", err.message);
     assert_non_null(strstr(err.message, "single precision"));
     assert_non_null(strstr(err.message, "[cfd] precision"));
+    cfd_model_run_free(&D);
+
+    /* but a double run with warm starts takes the single run's flow field
+     * (another run: the precision is part of the model's identity) */
+    cfd_probe pw = {0, 0, ""};
+    ft_cfd_options ow = model_options("i", &pw, FT_NS_PRECISION_DOUBLE);
+    ow.warm_start = 1;
+    ow.max_cycles = 1;
+    snprintf(ow.checkpoint_path, sizeof ow.checkpoint_path, "%s/u.h5", SCRATCH);
+    if (run_model(&ow, &D, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    print_message("warm start in double: %s\n", pw.notice);
+    assert_int_equal(ft_cfd_last_run(D.m)->start, FT_CFD_START_WARM);
     cfd_model_run_free(&D);
 
     ft_cfd_options orr = model_options("i", &pr, FT_NS_PRECISION_SINGLE);
