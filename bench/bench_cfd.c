@@ -13,7 +13,8 @@
  * warm-up steps (planning excluded, the start step included), `steps`
  * steps are timed; the solver's counters split the time into FFTs,
  * mask building, load integrals and the rest. Prints one line per run:
- *   n, threads, s/step, ns/(point step), FFT s/step (the floor of the
+ *   n, threads, s/step, ns/(point step), CPU s/step (the process's CPU
+ *   time, steadier than the wall clock on a shared machine), FFT s/step (the floor of the
  *   method: the 12 transforms a step needs, 15 with ab2_split), step/FFT ratio, masks and
  *   loads per step, memory estimate and peak RSS per grid point.
  * Under mpiexec with more than one rank the grid is split over
@@ -27,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "flaptrim/ns.h"
 #ifdef FT_BENCH_MPI
@@ -51,6 +53,15 @@ static int finish(int code)
     MPI_Finalize();
 #endif
     return code;
+}
+
+/* CPU time of this process [s] (all its threads; on a shared machine a
+ * steadier measure of the work than the wall clock). */
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Peak resident set size [bytes] from /proc (0 when unavailable). */
@@ -162,6 +173,7 @@ int main(int argc, char **argv)
         }
     ft_ns_stats a, b;
     ft_ns_get_stats(s, &a);
+    double cpu0 = cpu_seconds();
     for (int i = 0; i < steps; i++)
         if (ft_ns_step(s, 0.0, &err) != FT_OK) {
             fprintf(stderr, "bench_cfd: %s\n", err.message);
@@ -169,6 +181,8 @@ int main(int argc, char **argv)
             return finish(1);
         }
     ft_ns_get_stats(s, &b);
+    double cpu = (cpu_seconds() - cpu0) / steps;
+    reduce(&cpu, 1, 0); /* the slowest rank */
     double points = (double)n * n * n;
     double t[4] = {(b.step_seconds - a.step_seconds) / steps,
                    (b.fft_seconds - a.fft_seconds) / steps,
@@ -184,6 +198,8 @@ int main(int argc, char **argv)
                ranks, threads, insect ? "insect" : "none", measure ? "measure" : "estimate", steps,
                mpi_backend ? "mpi" : "serial", single ? "single" : "double");
         printf("  step        %10.4f s   %8.2f ns per point\n", step, 1e9 * step / points);
+        printf("  CPU/step    %10.4f s   %8.2f ns per point (process CPU time, all threads)\n",
+               cpu, 1e9 * cpu / points);
         printf("  FFTs        %10.4f s   (%.0f transforms, %.2f ms each)  step/FFT = %.2f\n", fft,
                ffts, 1e3 * fft / ffts, step / fft);
         printf("  masks       %10.4f s   (%.1f %% of the step)\n", mask, 100 * mask / step);
