@@ -56,13 +56,14 @@ static void unpack_loads(const double *v, ft_ns_loads *l)
     l->unsteady_order = (int)v[n++];
 }
 
-/* Whether r's state is of a half box (ns_mirror_y; absent: written before
- * the half box existed, a full box). */
-static ft_status read_mirror(const ft_ckpt_reader *r, int64_t *mirror, ft_error *err)
+/* Integer item `name` of r, or `absent` when r was written before the item
+ * existed: ns_mirror_y (absent: a full box), ns_scheme (AB2), ns_precision
+ * (double). */
+static ft_status optional_int(const ft_ckpt_reader *r, const char *name, int64_t absent,
+                              int64_t *v, ft_error *err)
 {
-    *mirror = 0;
-    return ft_ckpt_has(r, "ns_mirror_y") ? ft_ckpt_get_int64(r, "ns_mirror_y", mirror, err)
-                                          : FT_OK;
+    *v = absent;
+    return ft_ckpt_has(r, name) ? ft_ckpt_get_int64(r, name, v, err) : FT_OK;
 }
 
 static const char *box_kind(int64_t mirror)
@@ -259,7 +260,7 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             ft_ckpt_reader_path(r), (long long)n[0], (long long)n[1],
                             (long long)n[2], g->n[0], g->n[1], g->n[2]);
     int64_t mirror = 0;
-    if ((st = read_mirror(r, &mirror, err)) != FT_OK)
+    if ((st = optional_int(r, "ns_mirror_y", 0, &mirror, err)) != FT_OK)
         return st;
     if (mirror != s->layout->mirror)
         return ft_error_set(err, FT_EINVAL,
@@ -297,10 +298,9 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             "%s: the checkpoint's solid parts are of other kinds (or in "
                             "another order) than this run's",
                             ft_ckpt_reader_path(r));
-    /* Checkpoints from before the split scheme have no ns_scheme: AB2. */
-    int64_t scheme = FT_NS_SCHEME_AB2;
-    if (ft_ckpt_has(r, "ns_scheme") &&
-        (st = ft_ckpt_get_int64(r, "ns_scheme", &scheme, err)) != FT_OK)
+    int64_t scheme = 0, precision = 0;
+    if ((st = optional_int(r, "ns_scheme", FT_NS_SCHEME_AB2, &scheme, err)) != FT_OK ||
+        (st = optional_int(r, "ns_precision", FT_NS_PRECISION_DOUBLE, &precision, err)) != FT_OK)
         return st;
     if (scheme != (int64_t)s->opt.scheme) {
         const char *name = scheme >= 0 && scheme < FT_NS_SCHEME_COUNT
@@ -312,11 +312,6 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             ft_ckpt_reader_path(r), name ? name : "(unknown)",
                             ft_ns_scheme_name(s->opt.scheme));
     }
-    /* Checkpoints from before single precision have no ns_precision: double. */
-    int64_t precision = FT_NS_PRECISION_DOUBLE;
-    if (ft_ckpt_has(r, "ns_precision") &&
-        (st = ft_ckpt_get_int64(r, "ns_precision", &precision, err)) != FT_OK)
-        return st;
     if (precision != (int64_t)s->opt.precision) {
         const char *name = precision >= 0 && precision < FT_NS_PRECISION_COUNT
                                ? ft_ns_precision_name((ft_ns_precision)precision)
@@ -442,7 +437,7 @@ static ft_status same_grid(const ft_ns_solver *s, const ft_ckpt_reader *r, int *
         st = ft_ckpt_get_double(r, "ns_t", t, err);
     int64_t mirror = 0;
     if (st == FT_OK)
-        st = read_mirror(r, &mirror, err);
+        st = optional_int(r, "ns_mirror_y", 0, &mirror, err);
     if (st != FT_OK)
         return st;
     const ft_ns_grid *g = &s->grid;
