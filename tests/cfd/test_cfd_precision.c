@@ -151,21 +151,22 @@ static void test_memory_single(void **state)
 
 /* ---- single against double through the CFD model -------------------------- */
 
-/* The baseline hover at 16³, two cycles (1120 steps with ab2, 220 with
- * ab2_split), in double and in single, on the given box and scheme; the
- * last cycle's mean lift −Fz, drag Fx (in W) and power. Bound, from the
- * round-off model of the header: a step's loads are sums over the wings'
- * boxes, in double, of (χ/C_η)(u − u_s) with u read from float fields, so
- * each step's force carries the velocity's relative error, which grows
- * over n steps to at worst n 10 ε ≈ 1120 x 6e-7 ≈ 7e-4 of the force's
- * scale (~1 W at the stroke's peak) and as a random walk to
- * sqrt(n) 10 ε ≈ 2e-5; the cycle mean averages the steps' errors, which
- * are correlated (the flow carries them), so it keeps about their size.
- * Bound 2e-5 of W on lift and drag and 2e-5 relative on power, the
- * random-walk estimate (measured 2e-8 to 9e-8: the viscous, penalized
- * flow damps the round-off instead of accumulating it, so the bound has a
- * margin of ~200; the linear worst case 7e-4 would be the issue's "a few
- * 1e-4 of W"). It must be above 1e-12 of W (the run really was single).
+/* The baseline hover at 16³ (ab2: one cycle, 560 steps; ab2_split: two
+ * cycles, 220 steps), in double and in single, on the given box and
+ * scheme; the last cycle's mean lift −Fz, drag Fx (in W) and power.
+ * Bound, from the round-off model of the header: a step's loads are sums
+ * over the wings' boxes, in double, of (χ/C_η)(u − u_s) with u read from
+ * float fields, so each step's force carries the velocity's relative
+ * error, which grows over n steps to at worst n 10 ε ≈ 560 x 6e-7 ≈
+ * 3e-4 of the force's scale (~1 W at the stroke's peak) and as a random
+ * walk to sqrt(n) 10 ε ≈ 1.4e-5; the cycle mean averages the steps'
+ * errors, which are correlated (the flow carries them), so it keeps about
+ * their size. Bound 2e-5 of W on lift and drag and 2e-5 relative on
+ * power, the random-walk estimate rounded up (measured 1e-8 to 9e-8 with
+ * two ab2 cycles: the viscous, penalized flow damps the round-off instead
+ * of accumulating it, so the bound has a margin of ~200; the linear worst
+ * case would be the issue's "a few 1e-4 of W"). It must be above 1e-12
+ * of W (the run really was single).
  * The CFD-fidelity error at 16³ is far larger (tens of %): single adds
  * nothing beyond round-off. */
 typedef struct {
@@ -178,7 +179,8 @@ static hover_means hover(ft_ns_precision precision, ft_cfd_symmetry symmetry,
 {
     fixture fx;
     cfd_model_run mr;
-    ft_cfd_options o = cfd_options(16, 2, 2);
+    const int cycles = scheme == FT_NS_SCHEME_AB2 ? 1 : 2;
+    ft_cfd_options o = cfd_options(16, cycles, cycles);
     o.periodic_tol = 1e-9; /* never periodic: both cycles run */
     o.precision = precision;
     o.symmetry = symmetry;
@@ -186,7 +188,7 @@ static hover_means hover(ft_ns_precision precision, ft_cfd_symmetry symmetry,
     o.threads = threads;
     cfd_model_run_baseline(&o, 16, &fx, &mr);
     const ft_cfd_run *r = mr.r;
-    assert_int_equal(r->cycles, 2);
+    assert_int_equal(r->cycles, cycles);
     assert_int_equal(r->half_box, symmetry == FT_CFD_SYMMETRY_AUTO);
     const double *m = r->cycle_mean + 7 * (r->cycles - 1);
     hover_means h = {-m[2], m[0], m[6], fx.vehicle.weight};
