@@ -117,6 +117,15 @@ static inline void cfd_progress_probe(void *ctx, const ft_cfd_progress_info *pi)
         snprintf(p->notice, sizeof p->notice, "%s", pi->notice);
 }
 
+/* Both callbacks of o report to p. */
+static inline void cfd_probe_attach(ft_cfd_options *o, cfd_probe *p)
+{
+    o->progress = cfd_progress_probe;
+    o->progress_ctx = p;
+    o->stop_requested = cfd_stop_probe;
+    o->stop_ctx = p;
+}
+
 /* The CFD model's defaults on an n³ grid, min_cycles to max_cycles cycles. */
 static inline ft_cfd_options cfd_options(int n, int min_cycles, int max_cycles)
 {
@@ -148,6 +157,15 @@ static inline ft_status cfd_model_evaluate(const ft_cfd_options *o, const fixtur
         ft_aero_evaluate(mr->m, &fx->vehicle, &fx->c.flight, &fx->c.kinematics, mr->L, err);
     mr->r = ft_cfd_last_run(mr->m);
     return st;
+}
+
+/* cfd_model_evaluate on the baseline, its status returned. */
+static inline ft_status cfd_model_evaluate_baseline(const ft_cfd_options *o, int nphases,
+                                                    cfd_model_run *mr, ft_error *err)
+{
+    fixture fx;
+    assert_int_equal(fixture_baseline(&fx), 0);
+    return cfd_model_evaluate(o, &fx, nphases, mr, err);
 }
 
 /* The same on the baseline (filled into *fx), failing the test on an

@@ -242,18 +242,13 @@ static ft_cfd_options model_options(const char *tag, cfd_probe *pr, ft_ns_precis
     o.precision = precision;
     o.scheme = FT_NS_SCHEME_AB2_SPLIT; /* 220 steps for the two cycles (ab2: 1120) */
     snprintf(o.checkpoint_path, sizeof o.checkpoint_path, "%s/%s.h5", SCRATCH, tag);
-    o.progress = cfd_progress_probe;
-    o.progress_ctx = pr;
-    o.stop_requested = cfd_stop_probe;
-    o.stop_ctx = pr;
+    cfd_probe_attach(&o, pr);
     return o;
 }
 
 static ft_status run_model(const ft_cfd_options *o, cfd_model_run *mr, ft_error *err)
 {
-    fixture fx;
-    assert_int_equal(fixture_baseline(&fx), 0);
-    return cfd_model_evaluate(o, &fx, 16, mr, err);
+    return cfd_model_evaluate_baseline(o, 16, mr, err);
 }
 
 static void test_model_resume_single(void **state)

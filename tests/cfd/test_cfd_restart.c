@@ -368,18 +368,13 @@ static ft_cfd_options model_options(const char *tag, cfd_probe *pr)
     o.n_field_phases = 2;
     o.field_phases[0] = 0.5; /* sorted by the model */
     o.field_phases[1] = 0.0;
-    o.progress = cfd_progress_probe;
-    o.progress_ctx = pr;
-    o.stop_requested = cfd_stop_probe;
-    o.stop_ctx = pr;
+    cfd_probe_attach(&o, pr);
     return o;
 }
 
 static ft_status run_model(const ft_cfd_options *o, cfd_model_run *mr, ft_error *err)
 {
-    fixture fx;
-    assert_int_equal(fixture_baseline(&fx), 0);
-    return cfd_model_evaluate(o, &fx, 20, mr, err);
+    return cfd_model_evaluate_baseline(o, 20, mr, err);
 }
 
 /* Values of field `name` (vector if comps == 3) of file path, n per comp. */
