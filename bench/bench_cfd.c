@@ -1,7 +1,7 @@
 /* bench_cfd: cost of a Navier–Stokes time step, against the FFTs it does.
  *
  *   bench_cfd [n=64] [threads=1] [steps=10] [parts=insect|none] [plan=measure|estimate]
- *             [fft=serial|mpi] [scheme=ab2|ab2_split|rk3_split]
+ *             [fft=serial|mpi] [scheme=ab2|ab2_split|rk3_split] [precision=double|single]
  *   mpiexec -n RANKS bench_cfd ...     (built with FLAPTRIM_MPI)
  *
  * An n³ grid in a box of 4 (wing length R = 1), viscosity of Re = 100,
@@ -13,18 +13,22 @@
  * warm-up steps (planning excluded, the start step included), `steps`
  * steps are timed; the solver's counters split the time into FFTs,
  * mask building, load integrals and the rest. Prints one line per run:
- *   n, threads, s/step, ns/(point step), FFT s/step (the floor of the
+ *   n, threads, s/step, ns/(point step), CPU s/step (the process's CPU
+ *   time, steadier than the wall clock on a shared machine), FFT s/step (the floor of the
  *   method: the 12 transforms a step needs, 15 with ab2_split), step/FFT ratio, masks and
  *   loads per step, memory estimate and peak RSS per grid point.
  * Under mpiexec with more than one rank the grid is split over
  * MPI_COMM_WORLD (FFTW-MPI slabs, `threads` threads per rank); times are
  * the slowest rank's, memory the sum over the ranks. One rank runs the
  * serial backend, as in a build without MPI, unless fft=mpi asks for the
- * MPI backend on one rank (to see what the transposed layout costs). */
+ * MPI backend on one rank (to see what the transposed layout costs).
+ * precision=single runs the single-precision solver (FFTW's float
+ * library): its FFT s/step is the float floor. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "flaptrim/ns.h"
 #ifdef FT_BENCH_MPI
@@ -49,6 +53,15 @@ static int finish(int code)
     MPI_Finalize();
 #endif
     return code;
+}
+
+/* CPU time of this process [s] (all its threads; on a shared machine a
+ * steadier measure of the work than the wall clock). */
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Peak resident set size [bytes] from /proc (0 when unavailable). */
@@ -112,9 +125,10 @@ int main(int argc, char **argv)
     for (int k = 0; argc > 7 && k < FT_NS_SCHEME_COUNT; k++)
         if (strcmp(argv[7], ft_ns_scheme_name((ft_ns_scheme)k)) == 0)
             scheme = (ft_ns_scheme)k;
+    int single = argc > 8 && strcmp(argv[8], "single") == 0;
     if (n < 8 || threads < 1 || steps < 1) {
         fprintf(stderr, "usage: bench_cfd [n>=8] [threads>=1] [steps>=1] [insect|none] "
-                        "[measure|estimate] [serial|mpi] [ab2|ab2_split|rk3_split]\n");
+                        "[measure|estimate] [serial|mpi] [ab2|ab2_split|rk3_split] [double|single]\n");
         return finish(2);
     }
 #ifndef FT_BENCH_MPI
@@ -136,6 +150,7 @@ int main(int argc, char **argv)
     o.c_sponge = 0.1;
     o.cfl = 0.2;
     o.scheme = scheme;
+    o.precision = single ? FT_NS_PRECISION_SINGLE : FT_NS_PRECISION_DOUBLE;
     o.impose_mean_flow = 1;
     o.mean_flow[0] = 0.3;
     o.threads = threads;
@@ -161,6 +176,7 @@ int main(int argc, char **argv)
         }
     ft_ns_stats a, b;
     ft_ns_get_stats(s, &a);
+    double cpu0 = cpu_seconds();
     for (int i = 0; i < steps; i++)
         if (ft_ns_step(s, 0.0, &err) != FT_OK) {
             fprintf(stderr, "bench_cfd: %s\n", err.message);
@@ -168,6 +184,8 @@ int main(int argc, char **argv)
             return finish(1);
         }
     ft_ns_get_stats(s, &b);
+    double cpu = (cpu_seconds() - cpu0) / steps;
+    reduce(&cpu, 1, 0); /* the slowest rank */
     double points = (double)n * n * n;
     double t[4] = {(b.step_seconds - a.step_seconds) / steps,
                    (b.fft_seconds - a.fft_seconds) / steps,
@@ -179,10 +197,12 @@ int main(int argc, char **argv)
     double step = t[0], fft = t[1], mask = t[2], force = t[3];
     double ffts = (double)(b.fft_count - a.fft_count) / steps;
     if (rank == 0) {
-        printf("n=%d ranks=%d threads=%d parts=%s plan=%s steps=%d fft=%s\n", n, ranks, threads,
-               insect ? "insect" : "none", measure ? "measure" : "estimate", steps,
-               mpi_backend ? "mpi" : "serial");
+        printf("n=%d ranks=%d threads=%d parts=%s plan=%s steps=%d fft=%s precision=%s\n", n,
+               ranks, threads, insect ? "insect" : "none", measure ? "measure" : "estimate", steps,
+               mpi_backend ? "mpi" : "serial", single ? "single" : "double");
         printf("  step        %10.4f s   %8.2f ns per point\n", step, 1e9 * step / points);
+        printf("  CPU/step    %10.4f s   %8.2f ns per point (process CPU time, all threads)\n",
+               cpu, 1e9 * cpu / points);
         printf("  FFTs        %10.4f s   (%.0f transforms, %.2f ms each)  step/FFT = %.2f\n", fft,
                ffts, 1e3 * fft / ffts, step / fft);
         printf("  masks       %10.4f s   (%.1f %% of the step)\n", mask, 100 * mask / step);

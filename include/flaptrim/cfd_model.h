@@ -89,6 +89,8 @@ typedef struct {
     double c_eta;          /* penalization constant [1/f] (default 2e-3)        */
     double cfl;            /* (default 0.2)                                     */
     ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
+    ft_ns_precision precision; /* fields and FFTs (ft_ns_options.precision;
+                              default DOUBLE)                                  */
     ft_cfd_symmetry symmetry; /* half box when symmetric (default AUTO)         */
     double thickness;      /* wing thickness [R]; 0: 1 grid spacing             */
     double smoothing;      /* mask edge half-width [R]; 0: half a grid spacing  */
@@ -232,6 +234,7 @@ typedef struct {
      * distance to the periodic images per axis [R] */
     double origin[3], clearance[3][2], min_clearance, image_gap[3];
     int half_box;              /* solved on the half box (symmetry)       */
+    ft_ns_precision precision; /* of the solver's fields ([cfd] precision) */
     char symmetry[320];        /* which box and why, for the user         */
     ft_ns_grid_info grid;
     ft_ns_stats stats;

@@ -56,13 +56,14 @@ static void unpack_loads(const double *v, ft_ns_loads *l)
     l->unsteady_order = (int)v[n++];
 }
 
-/* Whether r's state is of a half box (ns_mirror_y; absent: written before
- * the half box existed, a full box). */
-static ft_status read_mirror(const ft_ckpt_reader *r, int64_t *mirror, ft_error *err)
+/* Integer item `name` of r, or `absent` when r was written before the item
+ * existed: ns_mirror_y (absent: a full box), ns_scheme (AB2), ns_precision
+ * (double). */
+static ft_status optional_int(const ft_ckpt_reader *r, const char *name, int64_t absent,
+                              int64_t *v, ft_error *err)
 {
-    *mirror = 0;
-    return ft_ckpt_has(r, "ns_mirror_y") ? ft_ckpt_get_int64(r, "ns_mirror_y", mirror, err)
-                                          : FT_OK;
+    *v = absent;
+    return ft_ckpt_has(r, name) ? ft_ckpt_get_int64(r, name, v, err) : FT_OK;
 }
 
 static const char *box_kind(int64_t mirror)
@@ -92,7 +93,7 @@ static void fourier_dims(const ft_ns_solver *s, size_t dims[3])
 
 /* Copy this rank's rows of kz-plane `kz` between field f (FFT layout) and
  * plane buffer b ([ky][kx] complex). to_plane: f -> b, else b -> f. */
-static void plane_rows(const ft_ns_solver *s, double *f, int kz, double *b, int to_plane)
+static void plane_rows(const ft_ns_solver *s, ft_real *f, int kz, double *b, int to_plane)
 {
     const ft_fft_layout *L = s->layout;
     const size_t row_doubles = 2 * (size_t)L->nkx;
@@ -102,14 +103,20 @@ static void plane_rows(const ft_ns_solver *s, double *f, int kz, double *b, int 
             size_t row = ft_ns_fourier_row(L, p, q, &jy, &kk);
             if (kk != kz)
                 continue;
-            double *fr = f + 2 * row;
+            ft_real *fr = f + 2 * row;
             double *br = b + (size_t)jy * row_doubles;
-            memcpy(to_plane ? br : fr, to_plane ? fr : br, row_doubles * sizeof(double));
+            /* a float state goes out as doubles and comes back exactly */
+            for (size_t i = 0; i < row_doubles; i++) {
+                if (to_plane)
+                    br[i] = fr[i];
+                else
+                    fr[i] = (ft_real)br[i];
+            }
         }
 }
 
 /* Write Fourier field f as complex item `name`, one kz-plane at a time. */
-static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *name, double *f,
+static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *name, ft_real *f,
                              double *plane, ft_error *err)
 {
     size_t dims[3];
@@ -130,7 +137,7 @@ static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *nam
 
 /* Read complex item `name` into Fourier field f, one kz-plane at a time. */
 static ft_status get_fourier(ft_ns_solver *s, const ft_ckpt_reader *r, const char *name,
-                             double *f, double *plane, ft_error *err)
+                             ft_real *f, double *plane, ft_error *err)
 {
     size_t dims[3];
     fourier_dims(s, dims);
@@ -193,6 +200,8 @@ ft_status ft_ns_state_write(ft_ns_solver *s, ft_ckpt_writer *w, ft_error *err)
         ft_ckpt_put_int64(w, "ns_rhs_count", s->rhs_count, err);
         /* the time scheme: a resume must continue with the same one */
         ft_ckpt_put_int64(w, "ns_scheme", s->opt.scheme, err);
+        /* and the precision of the fields (the arrays are doubles either way) */
+        ft_ckpt_put_int64(w, "ns_precision", s->opt.precision, err);
         ft_ckpt_put_array(w, "ns_umax_step", 1, &three, s->umax_step, err);
         for (int i = 0; i < np; i++) {
             const ft_ns_part *p = &s->parts[i];
@@ -251,7 +260,7 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             ft_ckpt_reader_path(r), (long long)n[0], (long long)n[1],
                             (long long)n[2], g->n[0], g->n[1], g->n[2]);
     int64_t mirror = 0;
-    if ((st = read_mirror(r, &mirror, err)) != FT_OK)
+    if ((st = optional_int(r, "ns_mirror_y", 0, &mirror, err)) != FT_OK)
         return st;
     if (mirror != s->layout->mirror)
         return ft_error_set(err, FT_EINVAL,
@@ -289,10 +298,9 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             "%s: the checkpoint's solid parts are of other kinds (or in "
                             "another order) than this run's",
                             ft_ckpt_reader_path(r));
-    /* Checkpoints from before the split scheme have no ns_scheme: AB2. */
-    int64_t scheme = FT_NS_SCHEME_AB2;
-    if (ft_ckpt_has(r, "ns_scheme") &&
-        (st = ft_ckpt_get_int64(r, "ns_scheme", &scheme, err)) != FT_OK)
+    int64_t scheme = 0, precision = 0;
+    if ((st = optional_int(r, "ns_scheme", FT_NS_SCHEME_AB2, &scheme, err)) != FT_OK ||
+        (st = optional_int(r, "ns_precision", FT_NS_PRECISION_DOUBLE, &precision, err)) != FT_OK)
         return st;
     if (scheme != (int64_t)s->opt.scheme) {
         const char *name = scheme >= 0 && scheme < FT_NS_SCHEME_COUNT
@@ -303,6 +311,16 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
                             "uses %s ([cfd] scheme); resume with the same scheme",
                             ft_ckpt_reader_path(r), name ? name : "(unknown)",
                             ft_ns_scheme_name(s->opt.scheme));
+    }
+    if (precision != (int64_t)s->opt.precision) {
+        const char *name = precision >= 0 && precision < FT_NS_PRECISION_COUNT
+                               ? ft_ns_precision_name((ft_ns_precision)precision)
+                               : NULL;
+        return ft_error_set(err, FT_EINVAL,
+                            "%s: the checkpoint was written in %s precision, this run uses %s "
+                            "([cfd] precision); resume with the same precision",
+                            ft_ckpt_reader_path(r), name ? name : "(unknown)",
+                            ft_ns_precision_name(s->opt.precision));
     }
     if (ft_ckpt_has(r, "ns_umax_step") &&
         (st = ft_ckpt_get_array(r, "ns_umax_step", 1, &three, v->umax_step, err)) != FT_OK)
@@ -419,7 +437,7 @@ static ft_status same_grid(const ft_ns_solver *s, const ft_ckpt_reader *r, int *
         st = ft_ckpt_get_double(r, "ns_t", t, err);
     int64_t mirror = 0;
     if (st == FT_OK)
-        st = read_mirror(r, &mirror, err);
+        st = optional_int(r, "ns_mirror_y", 0, &mirror, err);
     if (st != FT_OK)
         return st;
     const ft_ns_grid *g = &s->grid;

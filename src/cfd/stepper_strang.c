@@ -48,12 +48,12 @@ static const double relax_weights[2] = {-1.0, 2.0};
 
 /* work1 ← the physical velocity of û + d (d = NULL: of û), three inverse
  * transforms. */
-static void velocity_to_physical(ft_ns_solver *s, double *const d[3])
+static void velocity_to_physical(ft_ns_solver *s, ft_real *const d[3])
 {
     const long n = (long)s->layout->field_doubles;
     for (int c = 0; c < 3; c++) {
-        double *w = s->work1[c];
-        const double *u = s->uhat[c], *dc = d ? d[c] : NULL;
+        ft_real *w = s->work1[c];
+        const ft_real *u = s->uhat[c], *dc = d ? d[c] : NULL;
         FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
         for (long i = 0; i < n; i++)
             w[i] = dc ? u[i] + dc[i] : u[i];
@@ -76,8 +76,8 @@ static void relaxation_pass(ft_ns_solver *s, double tau)
             int xa = 0, xb = 0;
             const int covered = ft_ns_penalty_row(s, k, j, row, tau, pen, &xa, &xb);
             for (int c = 0; c < 3; c++) {
-                double *d = s->pen[c] + row;
-                memset(d, 0, (size_t)nx * sizeof(double));
+                ft_real *d = s->pen[c] + row;
+                memset(d, 0, (size_t)nx * sizeof(ft_real));
                 for (int i = xa; covered && i < xb; i++)
                     d[i] = pen[(size_t)c * nx + i];
             }
@@ -92,8 +92,8 @@ static void relaxation_pass(ft_ns_solver *s, double tau)
  * sub-step, also to the fluid in the parts, which the next sub-step
  * relaxes again; given back only after R, it would sit in the parts
  * until the next step's R and lag the loads by a step (first order). */
-static void add_projected_increment(ft_ns_solver *s, double *const branch[3],
-                                    double *const total[3], double w)
+static void add_projected_increment(ft_ns_solver *s, ft_real *const branch[3],
+                                    ft_real *const total[3], double w)
 {
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
@@ -127,9 +127,9 @@ static void add_projected_increment(ft_ns_solver *s, double *const branch[3],
  * work2 holds a branch's increment, nprev the total. */
 static void relax(ft_ns_solver *s, double tau, int nbranch, const int *msub, const double *w)
 {
-    const size_t bytes = s->layout->field_doubles * sizeof(double);
-    double *const br[3] = {s->work2[0], s->work2[1], s->work2[2]};
-    double *const tot[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
+    const size_t bytes = s->layout->field_doubles * sizeof(ft_real);
+    ft_real *const br[3] = {s->work2[0], s->work2[1], s->work2[2]};
+    ft_real *const tot[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
     for (int c = 0; c < 3; c++)
         memset(tot[c], 0, bytes);
     for (int ip = 0; ip < s->nparts; ip++)
@@ -160,8 +160,8 @@ static void relax(ft_ns_solver *s, double tau, int nbranch, const int *msub, con
     }
     const long n = (long)s->layout->field_doubles;
     for (int c = 0; c < 3; c++) {
-        double *u = s->uhat[c];
-        const double *t = tot[c];
+        ft_real *u = s->uhat[c];
+        const ft_real *t = tot[c];
         FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
         for (long i = 0; i < n; i++)
             u[i] += t[i];
@@ -193,8 +193,8 @@ static void stage_update(ft_ns_solver *s, double dt, double a, double b)
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const ft_ns_rhs_view v = ft_ns_rhs_view_of(s);
-    double *const uh[3] = {s->uhat[0], s->uhat[1], s->uhat[2]};
-    double *const q[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
+    ft_real *const uh[3] = {s->uhat[0], s->uhat[1], s->uhat[2]};
+    ft_real *const q[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
     FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
         const double eyz = g->decay[1][jy] * g->decay[2][kz];
         const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
@@ -214,9 +214,9 @@ static void stage_update(ft_ns_solver *s, double dt, double a, double b)
     }
 }
 
-static void copy_state(ft_ns_solver *s, double *const to[3], double *const from[3])
+static void copy_state(ft_ns_solver *s, ft_real *const to[3], ft_real *const from[3])
 {
-    const size_t bytes = s->layout->field_doubles * sizeof(double);
+    const size_t bytes = s->layout->field_doubles * sizeof(ft_real);
     for (int c = 0; c < 3; c++)
         memcpy(to[c], from[c], bytes);
 }
