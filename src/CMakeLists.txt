@@ -27,7 +27,7 @@ set(FT_RESULTS results/loads_io.c results/cycle_output.c results/summary_json.c 
 set(FT_STUDY study/sweep.c study/hooks.c study/cfd_prepare.c study/hf_model.c study/couple_store.c)
 set(FT_VALIDATE validate/numerics.c validate/checks.c validate/progress.c validate/sphere.c
   validate/wing.c validate/flap.c validate/hover.c validate/insect.c validate/report.c
-  validate/report_plots.c)
+  validate/report_plots.c validate/runstore.c)
 
 # capi: the flat JSON entry layer (flaptrim/capi.h) that python/flaptrim calls,
 # and the builders of the commands' JSON and tables it uses (flaptrim/results_json.h)

@@ -53,9 +53,12 @@ typedef struct {
     const char *run_label; /* "Re 40, 48^3", ...                          */
     int run, runs;         /* 0-based run within the case, and how many   */
     double t, t_end;       /* solver time of the run and where it stops   */
-    long steps;            /* steps of this run so far                    */
-    double elapsed_s;      /* wall time in this case so far               */
+    long steps;            /* steps of this run so far (resumed ones too) */
+    double elapsed_s;      /* wall time in this case so far (this process) */
     double eta_s;          /* estimate of the rest of the case            */
+    const char *notice;    /* non-NULL: a line for the user (a run resumed
+                              or taken whole from its checkpoint); the
+                              other fields then describe the run's start */
 } ft_validate_progress;
 
 typedef void (*ft_validate_progress_fn)(void *ctx, const ft_validate_progress *p);
@@ -68,6 +71,30 @@ typedef struct {
     const char *insect_case;
     ft_validate_progress_fn progress; /* may be NULL                      */
     void *progress_ctx;
+
+    /* Checkpoints and progressive histories (docs/validation.md,
+     * "Resuming a long validation"). With run_dir set, every CFD run of a
+     * case keeps RUN_DIR/NAME/: checkpoint.h5 (solver state plus the run's
+     * own arrays, written atomically with the previous one as .prev, every
+     * checkpoint_every steps, at each cycle end of a flapping run and when
+     * the run is stopped; once the run is over it holds the run's results
+     * only) and history.csv (the run's history so far, rewritten
+     * atomically at least every 50 steps, at every sample of case 2 and at
+     * each cycle end). NAME says which run ("wing", "hover_a45_f200_n96",
+     * ...). With `resume`, a run whose checkpoint is there continues from
+     * it and a finished one is read back instead of run again; a resumed
+     * case gives the same results and files bit for bit at the same
+     * thread count. Without `resume` every run starts afresh and replaces
+     * its files. NULL or "": no files, no resuming. */
+    const char *run_dir;
+    int resume;
+    int checkpoint_every; /* steps between checkpoints; 0: 200             */
+    long stop_after_steps; /* > 0: stop as if interrupted once this call
+                              has taken this many solver steps (testing) */
+    /* Polled after every step (may be NULL): nonzero stops the run with a
+     * checkpoint and FT_EINTERRUPT (the CLI's SIGINT/SIGTERM flag). */
+    int (*stop_requested)(void *ctx);
+    void *stop_ctx;
 } ft_validate_options;
 
 void ft_validate_options_default(ft_validate_options *o);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd_run.h"
 #include "commands.h"
 #include "common.h"
 #include "flaptrim/output.h"
@@ -32,6 +33,11 @@ static void progress(void *vctx, const ft_validate_progress *p)
     char eta[32] = "?";
     if (isfinite(p->eta_s))
         snprintf(eta, sizeof eta, "%.0f s", p->eta_s);
+    if (p->notice) {
+        fprintf(stderr, "validate: %s [%s] run %d/%d %s\n", p->case_name, p->run_label,
+                p->run + 1, p->runs, p->notice);
+        return;
+    }
     if (p->steps == 0) {
         fprintf(stderr, "validate: %s [%s] run %d/%d starts  elapsed %.0f s  ETA %s\n",
                 p->case_name, p->run_label, p->run + 1, p->runs, p->elapsed_s, eta);
@@ -65,19 +71,34 @@ static int parse_only(const char *list, int run[FT_VALIDATE_NCASES])
     return n > 0 ? 0 : -1;
 }
 
+static int parse_count(const char *s, long *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (*end || end == s || v < 1 || v > 1000000000L)
+        return -1;
+    *out = v;
+    return 0;
+}
+
 int cmd_validate(int argc, char **argv)
 {
-    static const char *only, *threads_s, *insect;
-    static int quick, full, smoke;
+    static const char *only, *threads_s, *insect, *every_s, *stop_s;
+    static int quick, full, smoke, resume;
     static const cli_command cmd = {
         "validate",
         "Run the validation cases of docs/validation.md (sphere, wing, hover, convergence,\n"
         "insect), compare each with its reference and tolerance, and write DIR/report.md,\n"
         "DIR/results.json and PNG plots. Exit status 0 when every check passes, 3 when one\n"
         "fails, 2 for bad usage. --quick (default) takes a few minutes on two cores,\n"
-        "--full is publication resolution (hours), --smoke seconds (sanitizer builds).",
+        "--full is publication resolution (hours), --smoke seconds (sanitizer builds).\n"
+        "At --full (or with --checkpoint-every or --resume) every CFD run keeps\n"
+        "DIR/runs/NAME/checkpoint.h5 and history.csv as it goes; Ctrl-C or SIGTERM stops\n"
+        "with a checkpoint (exit 4) and --resume continues: finished runs are read\n"
+        "back, the one in flight goes on from its checkpoint, the outputs are those of\n"
+        "a run never stopped.",
         "flaptrim validate [--smoke|--quick|--full] [-o DIR] [--only CASE[,CASE]...] "
-        "[--threads N] [--insect CASE.ini] [-q] [--json]",
+        "[--threads N] [--insect CASE.ini] [--resume] [--checkpoint-every N] [-q] [--json]",
         {{"quick", NULL, &quick, "quick level (default): coarse grids, minutes"},
          {"full", NULL, &full, "publication level: fine grids, hours"},
          {"smoke", NULL, &smoke, "smoke level: seconds, loose tolerances (sanitizer builds)"},
@@ -85,10 +106,15 @@ int cmd_validate(int argc, char **argv)
          {"threads", &threads_s, NULL, "solver threads (default 1)"},
          {"insect", &insect, NULL,
           "case file of the insect of case 5 (default: the built-in "
-          "baseline of examples/drosophila.ini)"}},
+          "baseline of examples/drosophila.ini)"},
+         {"resume", NULL, &resume, "continue the runs of DIR/runs (same level, same outputs)"},
+         {"checkpoint-every", &every_s, NULL,
+          "steps between checkpoints (default 200); keeps DIR/runs at any level"},
+         {"stop-after-steps", &stop_s, NULL,
+          "testing: stop as if interrupted after N solver steps (exit 4)"}},
         0};
-    only = threads_s = insect = NULL;
-    quick = full = smoke = 0;
+    only = threads_s = insect = every_s = stop_s = NULL;
+    quick = full = smoke = resume = 0;
     cli_args a;
     int rc = cli_parse(&cmd, argc, argv, &a);
     if (rc >= 0)
@@ -120,6 +146,14 @@ int cmd_validate(int argc, char **argv)
         }
         o.threads = (int)t;
     }
+    long every = 0, stop_after = 0;
+    if ((every_s && parse_count(every_s, &every) != 0) ||
+        (stop_s && parse_count(stop_s, &stop_after) != 0)) {
+        fprintf(stderr, "flaptrim validate: --%s needs a whole number >= 1\n",
+                every_s && parse_count(every_s, &every) != 0 ? "checkpoint-every"
+                                                              : "stop-after-steps");
+        return EXIT_BAD_INPUT;
+    }
     if (insect && !ft_file_exists(insect)) {
         fprintf(stderr, "flaptrim validate: --insect: no such file '%s'\n", insect);
         return EXIT_BAD_INPUT;
@@ -139,6 +173,19 @@ int cmd_validate(int argc, char **argv)
     ft_error_clear(&err);
     if (ft_mkdir_p(dir, &err) != FT_OK)
         return cli_fail(&err);
+    /* the runs' checkpoints and histories: by default where runs are long */
+    char run_dir[1024];
+    if (snprintf(run_dir, sizeof run_dir, "%s/runs", dir) >= (int)sizeof run_dir) {
+        fprintf(stderr, "flaptrim validate: -o path too long\n");
+        return EXIT_BAD_INPUT;
+    }
+    if (full || resume || every > 0)
+        o.run_dir = run_dir;
+    o.resume = resume;
+    o.checkpoint_every = (int)every;
+    o.stop_after_steps = stop_after;
+    o.stop_requested = cli_stop_requested;
+    cli_signal_guard *sg = cli_catch_stop_signals();
 
     ft_validate_report *rep = NULL;
     ft_output_set *set = NULL;
@@ -192,6 +239,7 @@ int cmd_validate(int argc, char **argv)
     }
     rc = all_pass ? EXIT_OK : EXIT_NO_CONVERGENCE;
 cleanup:
+    cli_release_stop_signals(&sg);
     ft_output_set_abort(&set);
     free(js);
     ft_validate_report_destroy(&rep);

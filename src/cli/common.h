@@ -12,7 +12,7 @@
 enum { EXIT_OK = 0, EXIT_FAILURE_OTHER = 1, EXIT_BAD_INPUT = 2, EXIT_NO_CONVERGENCE = 3,
        EXIT_INTERRUPTED = 4 /* stopped with a checkpoint to resume from */ };
 
-enum { CLI_MAX_SETS = 256, CLI_MAX_EXTRA = 8 };
+enum { CLI_MAX_SETS = 256, CLI_MAX_EXTRA = 12 };
 
 /* A command-specific option: "--name VALUE" (or "--name=VALUE"), or a flag
  * when `flag` is non-NULL. */

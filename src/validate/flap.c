@@ -268,7 +268,7 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
     out->seconds = ft_val_wall() - t_start;
     series_free(&sr);
     if (st != FT_OK)
-        ft_error_prefix(err, "flapping wing alpha %g deg, %g Hz, %d^3", su->alpha_deg, su->freq_hz,
+        ft_error_prefix(err, "flapping wing alpha %g deg, %g Hz, %d^3: ", su->alpha_deg, su->freq_hz,
                         su->n);
     return st;
 }

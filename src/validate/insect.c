@@ -88,7 +88,7 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
     if (st == FT_OK)
         st = ft_trim_solve(qs, &v, &c.flight, &c.kinematics, &c.trim, &tr, err);
     if (st != FT_OK) {
-        ft_error_prefix(err, "insect: QS trim");
+        ft_error_prefix(err, "insect: QS trim: ");
         goto cleanup;
     }
     r->phi_max_deg = tr.kinematics.wing[0].phi_max * 180.0 / M_PI;
@@ -135,7 +135,7 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
         st = ft_aero_evaluate(cfd, &v, &tr.flight, &tr.kinematics, Lc, err);
     ft_val_case_run_done(&ip.vc);
     if (st != FT_OK) {
-        ft_error_prefix(err, "insect: CFD");
+        ft_error_prefix(err, "insect: CFD: ");
         goto cleanup;
     }
     ft_mean_loads m;

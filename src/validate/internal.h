@@ -4,8 +4,10 @@
 #ifndef FT_VALIDATE_INTERNAL_H
 #define FT_VALIDATE_INTERNAL_H
 
+#include <stdint.h>
 #include <string.h>
 
+#include "flaptrim/ns.h"
 #include "flaptrim/validate.h"
 
 /* Progress of one case: runs with estimated work (grid points × steps),
@@ -18,6 +20,8 @@ typedef struct {
     double total_work, done_work, run_work;
     double t0;        /* wall clock at the case start [s] */
     double last_call; /* wall clock of the last callback  */
+    double resumed_work; /* work done by earlier processes (resumed runs) */
+    long steps_here;     /* solver steps this process took (stop_after_steps) */
 } ft_val_case;
 
 double ft_val_wall(void);
@@ -32,6 +36,9 @@ void ft_val_case_run(ft_val_case *c, int run, double work, const char *fmt, ...)
 /* After each step of the current run. */
 void ft_val_case_step(ft_val_case *c, double t, double t_end, long steps);
 void ft_val_case_run_done(ft_val_case *c);
+/* The current run was resumed at t of t_end (t = t_end: read back whole);
+ * `notice` goes to the progress callback once. */
+void ft_val_case_resumed(ft_val_case *c, double t, double t_end, const char *notice);
 double ft_val_case_elapsed(const ft_val_case *c);
 
 /* Each case plans its runs per level in a const table with one entry per
@@ -67,5 +74,60 @@ typedef struct {
 double ft_val_flap_work(const ft_val_flap_setup *s);
 ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *s, ft_validate_flap_run *out,
                           ft_error *err);
+
+/* ---- checkpoints and progressive histories (runstore.c) -------------- */
+
+enum { FT_VAL_COLS = 8, FT_VAL_PATH = 1024 };
+
+/* A run's history: n rows of m columns, kept column by column. */
+typedef struct {
+    int m;
+    const char *header; /* CSV header line (no newline)    */
+    long n, cap;
+    double *col[FT_VAL_COLS];
+} ft_val_series;
+
+ft_status ft_val_series_push(ft_val_series *s, const double *row, ft_error *err);
+void ft_val_series_free(ft_val_series *s);
+
+/* Identity of a run for its checkpoint: a tag and the numbers that
+ * define it, mixed with the solver options that shape its state. */
+uint64_t ft_val_run_hash(const char *tag, const ft_ns_options *so, const double *v, size_t n);
+
+/* The files of one run (flaptrim/validate.h, run_dir): RUN_DIR/NAME/
+ * checkpoint.h5 and history.csv. `extra` (n_extra doubles, the caller's)
+ * are the run's results beyond its history, kept in the checkpoint of a
+ * finished run. With no run_dir every call is a no-op but the stop. */
+typedef struct {
+    ft_val_case *vc;
+    char ckpt[FT_VAL_PATH], hist[FT_VAL_PATH]; /* "" : no files          */
+    uint64_t hash;
+    long steps;      /* steps of the run, resumed ones included */
+    long hist_step;  /* step of the last history write          */
+    int every;       /* steps between checkpoints               */
+    double *extra;
+    size_t n_extra;
+} ft_val_store;
+
+ft_status ft_val_store_open(ft_val_store *st, ft_val_case *vc, const char *name, uint64_t hash,
+                            double *extra, size_t n_extra, ft_error *err);
+/* With `resume`: this run's checkpoint, if any, into ser, extra and
+ * st->steps; *found = 1 then, and *finished = 1 when the run was over
+ * (nothing left to step). */
+ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, int *finished,
+                            ft_error *err);
+/* The solver state of that (unfinished) checkpoint into s, a solver set up
+ * as the run's was. */
+ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *err);
+
+enum { FT_VAL_AT_SAMPLE = 1, FT_VAL_AT_CYCLE = 2 };
+/* After each step, the series updated: the history at a sample, a cycle
+ * end or every 50 steps; a checkpoint at a cycle end, every `every`
+ * steps and on a stop, which then returns FT_EINTERRUPT. */
+ft_status ft_val_store_step(ft_val_store *st, ft_ns_solver *s, const ft_val_series *ser,
+                            unsigned at, ft_error *err);
+/* The run is over: the full history, and a checkpoint of the results
+ * (series and extra, no solver state). */
+ft_status ft_val_store_finish(ft_val_store *st, const ft_val_series *ser, ft_error *err);
 
 #endif

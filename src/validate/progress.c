@@ -49,11 +49,29 @@ void ft_val_case_step(ft_val_case *c, double t, double t_end, long steps)
         return; /* the callback rate-limits further; this keeps it cheap */
     c->last_call = now;
     double f = (c->done_work + c->run_work * (t_end > 0.0 ? t / t_end : 0.0)) / c->total_work;
+    /* the rate of this process: work done here, not by the runs resumed */
+    double here = f - c->resumed_work / c->total_work;
     double el = now - c->t0;
-    ft_validate_progress p = {
-        c->case_name, c->label, c->run,
-        c->runs,      t,        t_end,
-        steps,        el,       f > 1e-6 ? el * (1.0 - fmin(f, 1.0)) / f : NAN};
+    ft_validate_progress p = {c->case_name,
+                              c->label,
+                              c->run,
+                              c->runs,
+                              t,
+                              t_end,
+                              steps,
+                              el,
+                              here > 1e-6 ? el * (1.0 - fmin(f, 1.0)) / here : NAN,
+                              NULL};
+    c->opt->progress(c->opt->progress_ctx, &p);
+}
+
+void ft_val_case_resumed(ft_val_case *c, double t, double t_end, const char *notice)
+{
+    c->resumed_work += c->run_work * (t_end > 0.0 ? fmin(t / t_end, 1.0) : 1.0);
+    if (!c->opt || !c->opt->progress)
+        return;
+    ft_validate_progress p = {c->case_name, c->label, c->run, c->runs, t,     t_end,
+                              0,            ft_val_wall() - c->t0,     NAN,    notice};
     c->opt->progress(c->opt->progress_ctx, &p);
 }
 

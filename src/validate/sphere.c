@@ -149,7 +149,7 @@ static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, d
         free(u[c]);
     ft_ns_destroy(&s);
     if (st != FT_OK)
-        ft_error_prefix(err, "sphere at Re %g on %d^3", re, n);
+        ft_error_prefix(err, "sphere at Re %g on %d^3: ", re, n);
     return st;
 }
 

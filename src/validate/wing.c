@@ -98,36 +98,62 @@ ft_status ft_validate_impulsive_wing(const ft_validate_options *o, ft_validate_w
     ft_val_case_begin(&vc, o, "impulsive_wing", 1, (double)p.n[0] * p.n[1] * p.n[2] * T / est_dt);
     ft_val_case_run(&vc, 0, vc.total_work, "AR %.2g, alpha 30, Re 300, %dx%dx%d", 1.0 / cbar,
                     p.n[0], p.n[1], p.n[2]);
-    ft_ns_solver *s = NULL;
-    st = ft_ns_create(&so, &s, err);
-    int id = 0;
-    if (st == FT_OK)
-        st = ft_cfd_add_wing(s, &w, &id, err);
     /* samples at equal intervals of t U / c̄ */
     const int ns = p.tc_end * 20 < FT_VAL_HIST ? (int)(p.tc_end * 20) : FT_VAL_HIST;
-    long steps = 0;
     const double q = 0.5 * S;
-    for (int k = 1; k <= ns && st == FT_OK; k++) {
-        double tk = T * k / ns;
-        while (st == FT_OK && ft_ns_time(s) < tk - 1e-8) {
-            st = ft_ns_step(s, tk - ft_ns_time(s), err);
-            steps++;
-            ft_val_case_step(&vc, ft_ns_time(s), T, steps);
-        }
-        ft_ns_loads l;
+    const double idv[] = {p.tc_end, ns, cbar, S, alpha, re, w.thickness, w.smoothing,
+                          w.origin[0], w.origin[1], w.origin[2], ws.aspect_ratio};
+    ft_val_series hs = {.m = 3, .header = "t_U_over_c,C_L,C_D"};
+    ft_val_store store;
+    ft_ns_solver *s = NULL;
+    int id = 0, found = 0, finished = 0;
+    char name[64];
+    snprintf(name, sizeof name, "wing_%dx%dx%d", p.n[0], p.n[1], p.n[2]);
+    st = ft_val_store_open(&store, &vc, name, ft_val_run_hash("wing", &so, idv, 12), NULL, 0, err);
+    if (st == FT_OK)
+        st = ft_val_store_load(&store, &hs, &found, &finished, err);
+    if (st == FT_OK && !finished) {
+        st = ft_ns_create(&so, &s, err);
         if (st == FT_OK)
-            st = ft_ns_part_loads(s, id, &l, err);
-        if (st == FT_OK) {
-            r->tc[r->n] = l.t / cbar;
-            r->cl[r->n] = -l.force[2] / q;
-            r->cd[r->n] = -l.force[0] / q;
-            r->n++;
-        }
+            st = ft_cfd_add_wing(s, &w, &id, err);
+        if (st == FT_OK && found)
+            st = ft_val_store_load_state(&store, s, err);
     }
+    if (st == FT_OK && found) {
+        char line[FT_VAL_PATH + 64];
+        double t0 = finished ? T : ft_ns_time(s);
+        snprintf(line, sizeof line, "%s at t U/c = %.4g from %s", finished ? "taken whole" : "resumed",
+                 t0 / cbar, store.ckpt);
+        ft_val_case_resumed(&vc, t0, T, line);
+    }
+    while (st == FT_OK && !finished && hs.n < ns) {
+        double tk = T * (double)(hs.n + 1) / ns;
+        unsigned at = 0;
+        st = ft_ns_step(s, tk - ft_ns_time(s), err);
+        ft_ns_loads l;
+        if (st == FT_OK && ft_ns_time(s) >= tk - 1e-8 &&
+            (st = ft_ns_part_loads(s, id, &l, err)) == FT_OK) {
+            const double row[3] = {l.t / cbar, -l.force[2] / q, -l.force[0] / q};
+            st = ft_val_series_push(&hs, row, err);
+            at = FT_VAL_AT_SAMPLE;
+        }
+        if (st == FT_OK)
+            st = ft_val_store_step(&store, s, &hs, at, err);
+        ft_val_case_step(&vc, ft_ns_time(s), T, store.steps);
+    }
+    if (st == FT_OK && !finished)
+        st = ft_val_store_finish(&store, &hs, err);
     ft_ns_destroy(&s);
     ft_val_case_run_done(&vc);
+    for (long i = 0; st == FT_OK && i < hs.n; i++) {
+        r->tc[r->n] = hs.col[0][i];
+        r->cl[r->n] = hs.col[1][i];
+        r->cd[r->n] = hs.col[2][i];
+        r->n++;
+    }
+    ft_val_series_free(&hs);
     if (st != FT_OK) {
-        ft_error_prefix(err, "impulsive wing");
+        ft_error_prefix(err, "impulsive wing: ");
         return st;
     }
     /* the lift peak after the start transient (the added-mass spike of
