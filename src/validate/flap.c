@@ -122,46 +122,11 @@ static ft_status run_qs(const ft_vehicle *v, const ft_flight *fl, const ft_kinem
     return st;
 }
 
-typedef struct {
-    long n, cap;
-    double *t, *L, *D, *P; /* t in periods */
-} series;
-
-static ft_status series_push(series *s, double t, double L, double D, double P, ft_error *err)
-{
-    if (s->n == s->cap) {
-        long cap = s->cap ? 2 * s->cap : 1024;
-        double **a[4] = {&s->t, &s->L, &s->D, &s->P};
-        for (int i = 0; i < 4; i++) {
-            double *p = realloc(*a[i], (size_t)cap * sizeof *p);
-            if (!p)
-                return ft_error_set(err, FT_ENOMEM, "flapping wing: out of memory for histories");
-            *a[i] = p;
-        }
-        s->cap = cap;
-    }
-    s->t[s->n] = t;
-    s->L[s->n] = L;
-    s->D[s->n] = D;
-    s->P[s->n] = P;
-    s->n++;
-    return FT_OK;
-}
-
-static void series_free(series *s)
-{
-    free(s->t);
-    free(s->L);
-    free(s->D);
-    free(s->P);
-    memset(s, 0, sizeof *s);
-}
-
 /* First sample index with t >= t0. */
-static long first_at(const series *s, double t0)
+static long first_at(const ft_val_series *s, double t0)
 {
     long i = 0;
-    while (i < s->n && s->t[i] < t0 - 1e-12)
+    while (i < s->n && s->col[0][i] < t0 - 1e-12)
         i++;
     return i;
 }
@@ -212,33 +177,61 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
     w.origin[0] = w.origin[2] = 0.5 * su->box;
     w.origin[1] = 0.5 * su->box - 0.55;
     ft_cfd_wing_default_mask(dx, &w.thickness, &w.smoothing);
-    ft_ns_solver *s = NULL;
-    series sr = {0};
-    int id = 0;
-    st = ft_ns_create(&so, &s, err);
-    if (st == FT_OK)
-        st = ft_cfd_add_wing(s, &w, &id, err);
     const double Fs = rho * R * R * R * R * f * f, Ms = Fs * R;
     const double T = su->cycles;
-    long steps = 0;
-    while (st == FT_OK && ft_ns_time(s) < T - 1e-8) {
+    /* one run per set-up: case 4's grid or time-step run that is also a
+     * case 3 run shares its files, and a resume takes it whole */
+    char name[96];
+    snprintf(name, sizeof name, "flap_a%g_f%g_n%d_c%d", su->alpha_deg, su->freq_hz, su->n,
+             su->cycles);
+    if (su->cfl_tip > 0.0) {
+        size_t len = strlen(name);
+        snprintf(name + len, sizeof name - len, "_tip%g", su->cfl_tip);
+    }
+    const double idv[] = {su->alpha_deg, su->freq_hz, su->box, T,           w.thickness,
+                          w.smoothing,   w.origin[0], w.origin[1], w.origin[2], Fs, Ms};
+    ft_val_series sr = {.m = 4, .header = "t_over_T,lift_N,drag_N,power_W"};
+    ft_val_store store;
+    ft_ns_solver *s = NULL;
+    int id = 0, found = 0, finished = 0;
+    st = ft_val_store_open(&store, vc, name, ft_val_run_hash("flap", &so, idv, 11), NULL, 0, err);
+    if (st == FT_OK)
+        st = ft_val_store_load(&store, &sr, &found, &finished, err);
+    if (st == FT_OK && !finished) {
+        st = ft_ns_create(&so, &s, err);
+        if (st == FT_OK)
+            st = ft_cfd_add_wing(s, &w, &id, err);
+        if (st == FT_OK && found)
+            st = ft_val_store_load_state(&store, s, err);
+    }
+    if (st == FT_OK && found) {
+        char line[FT_VAL_PATH + 64];
+        double t0 = finished ? T : ft_ns_time(s);
+        snprintf(line, sizeof line, "%s at t/T = %.4g from %s", finished ? "taken whole" : "resumed",
+                 t0, store.ckpt);
+        ft_val_case_resumed(vc, t0, T, line);
+    }
+    while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         /* land on every cycle boundary */
         double t = ft_ns_time(s), next = floor(t + 1e-8) + 1.0;
         st = ft_ns_step(s, fmin(next, T) - t, err);
-        steps++;
         ft_ns_loads l;
         if (st == FT_OK)
             st = ft_ns_part_loads(s, id, &l, err);
         if (st == FT_OK) {
-            double F[3], M[3], Li, Di, Pi;
+            double F[3], M[3], row[4];
             for (int a = 0; a < 3; a++) {
                 F[a] = l.force[a] * Fs;
                 M[a] = l.moment[a] * Ms;
             }
-            instant(&k, l.t / f, F, M, &Li, &Di, &Pi);
-            st = series_push(&sr, l.t, Li, Di, Pi, err);
+            row[0] = l.t;
+            instant(&k, l.t / f, F, M, &row[1], &row[2], &row[3]);
+            st = ft_val_series_push(&sr, row, err);
         }
-        ft_val_case_step(vc, ft_ns_time(s), T, steps);
+        const int cycle_end = fabs(ft_ns_time(s) - fmin(next, T)) < 1e-8;
+        if (st == FT_OK)
+            st = ft_val_store_step(&store, s, &sr, cycle_end ? FT_VAL_AT_CYCLE : 0, err);
+        ft_val_case_step(vc, ft_ns_time(s), T, store.steps);
     }
     ft_ns_destroy(&s);
     if (st == FT_OK) {
@@ -247,26 +240,29 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
         if (n < 8)
             st = ft_error_set(err, FT_EINVAL, "flapping wing: too few steps in the last cycle");
         else {
-            out->lift_N = ft_periodic_mean(sr.t + i0, sr.L + i0, n, 1.0);
-            out->drag_N = ft_periodic_mean(sr.t + i0, sr.D + i0, n, 1.0);
-            out->power_W = ft_periodic_mean(sr.t + i0, sr.P + i0, n, 1.0);
+            const double *ts = sr.col[0], *Ls = sr.col[1], *Ds = sr.col[2], *Ps = sr.col[3];
+            out->lift_N = ft_periodic_mean(ts + i0, Ls + i0, n, 1.0);
+            out->drag_N = ft_periodic_mean(ts + i0, Ds + i0, n, 1.0);
+            out->power_W = ft_periodic_mean(ts + i0, Ps + i0, n, 1.0);
             for (int j = 0; j < FT_VAL_PHASES; j++) {
                 double ph = (double)j / FT_VAL_PHASES, tq = T - 1.0 + ph;
                 out->phase[j] = ph;
-                out->L[j] = ft_periodic_interp(sr.t + i0, sr.L + i0, n, 1.0, tq);
-                out->D[j] = ft_periodic_interp(sr.t + i0, sr.D + i0, n, 1.0, tq);
-                out->P[j] = ft_periodic_interp(sr.t + i0, sr.P + i0, n, 1.0, tq);
+                out->L[j] = ft_periodic_interp(ts + i0, Ls + i0, n, 1.0, tq);
+                out->D[j] = ft_periodic_interp(ts + i0, Ds + i0, n, 1.0, tq);
+                out->P[j] = ft_periodic_interp(ts + i0, Ps + i0, n, 1.0, tq);
             }
             out->periodic_change = NAN;
             if (su->cycles >= 2 && i0 - ip >= 8) {
-                double prev = ft_periodic_mean(sr.t + ip, sr.L + ip, (int)(i0 - ip), 1.0);
+                double prev = ft_periodic_mean(ts + ip, Ls + ip, (int)(i0 - ip), 1.0);
                 out->periodic_change = fabs(out->lift_N - prev) / fabs(out->lift_N);
             }
         }
     }
-    out->steps = steps;
+    if (st == FT_OK && !finished)
+        st = ft_val_store_finish(&store, &sr, err);
+    out->steps = store.steps;
     out->seconds = ft_val_wall() - t_start;
-    series_free(&sr);
+    ft_val_series_free(&sr);
     if (st != FT_OK)
         ft_error_prefix(err, "flapping wing alpha %g deg, %g Hz, %d^3: ", su->alpha_deg, su->freq_hz,
                         su->n);
