@@ -88,63 +88,104 @@ static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, d
     so.impose_mean_flow = 1;
     so.mean_flow[0] = 1.0;
     so.threads = o->threads > 0 ? o->threads : 1;
-    ft_ns_solver *s = NULL;
-    double *u[3] = {NULL, NULL, NULL};
-    ft_status st = ft_ns_create(&so, &s, err);
     ft_ns_ellipsoid e;
     memset(&e, 0, sizeof e);
     e.center[0] = xc;
     e.center[1] = e.center[2] = 0.5 * box;
     e.semi_axes[0] = e.semi_axes[1] = e.semi_axes[2] = 0.5;
     e.smoothing = dx;
-    int id = 0;
-    if (st == FT_OK)
-        st = ft_ns_add_ellipsoid(s, &e, &id, err);
     const double T = run_time(re), q_area = 0.5 * M_PI / 4.0;
+    /* the run's results beyond its history, kept once it is over:
+     * C_D, wake length, line length, the axial line x and u */
+    enum { X_CD, X_WAKE, X_NLINE, X_LINE };
+    double *extra = calloc(X_LINE + 2 * FT_VAL_LINE, sizeof *extra);
+    double *u[3] = {NULL, NULL, NULL};
+    ft_val_series hs = {.m = 2, .header = "t_U_over_D,C_D"};
+    ft_val_store store;
+    ft_ns_solver *s = NULL;
+    int id = 0, found = 0, finished = 0;
+    char name[64];
+    snprintf(name, sizeof name, "sphere_re%g_n%d", re, n);
+    const double idv[] = {re, T, xc, e.smoothing};
+    ft_status st = extra ? FT_OK : ft_error_set(err, FT_ENOMEM, "sphere: out of memory");
+    if (st == FT_OK)
+        st = ft_val_store_open(&store, vc, name, ft_val_run_hash("sphere", &so, idv, 4), extra,
+                               X_LINE + 2 * FT_VAL_LINE, err);
+    if (st == FT_OK)
+        st = ft_val_store_load(&store, &hs, &found, &finished, err);
+    if (st == FT_OK && !finished) {
+        st = ft_ns_create(&so, &s, err);
+        if (st == FT_OK)
+            st = ft_ns_add_ellipsoid(s, &e, &id, err);
+        if (st == FT_OK && found)
+            st = ft_val_store_load_state(&store, s, err);
+    }
+    if (st == FT_OK && found) {
+        char line[FT_VAL_PATH + 64];
+        double t0 = finished ? T : ft_ns_time(s);
+        snprintf(line, sizeof line, "%s at t U/D = %.4g from %s", finished ? "taken whole" : "resumed",
+                 t0, store.ckpt);
+        ft_val_case_resumed(vc, t0, T, line);
+    }
     ft_ns_loads l;
-    long steps = 0;
-    r->cd_prev = NAN;
-    while (st == FT_OK && ft_ns_time(s) < T - 1e-8) {
+    while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         double t = ft_ns_time(s), cap = T - t;
         if (t < T - 1.0 - 1e-8)
             cap = fmin(cap, T - 1.0 - t);
         st = ft_ns_step(s, cap, err);
-        steps++;
-        if (st == FT_OK && fabs(ft_ns_time(s) - (T - 1.0)) < 1e-8 &&
-            ft_ns_part_loads(s, id, &l, err) == FT_OK)
-            r->cd_prev = l.force[0] / q_area;
-        ft_val_case_step(vc, ft_ns_time(s), T, steps);
+        if (st == FT_OK && (st = ft_ns_part_loads(s, id, &l, err)) == FT_OK) {
+            const double row[2] = {ft_ns_time(s), l.force[0] / q_area};
+            st = ft_val_series_push(&hs, row, err);
+        }
+        if (st == FT_OK)
+            st = ft_val_store_step(&store, s, &hs, 0, err);
+        ft_val_case_step(vc, ft_ns_time(s), T, store.steps);
     }
-    if (st == FT_OK)
+    /* C_D one time unit before the end (a step lands there) */
+    r->cd_prev = NAN;
+    for (long i = 0; i < hs.n; i++)
+        if (fabs(hs.col[0][i] - (T - 1.0)) < 1e-8)
+            r->cd_prev = hs.col[1][i];
+    if (st == FT_OK && !finished) {
         st = ft_ns_part_loads(s, id, &l, err);
-    if (st == FT_OK)
-        r->cd = l.force[0] / q_area;
+        if (st == FT_OK)
+            extra[X_CD] = l.force[0] / q_area;
+    }
     ft_ns_grid_info g;
-    if (st == FT_OK) {
+    if (st == FT_OK && !finished) {
         ft_ns_get_grid(s, &g);
         size_t np = (size_t)g.n[0] * g.n[1] * g.nz_local;
         for (int c = 0; c < 3 && st == FT_OK; c++)
             if (!(u[c] = malloc(np * sizeof *u[c])))
                 st = ft_error_set(err, FT_ENOMEM, "sphere: out of memory for the velocity");
     }
-    if (st == FT_OK)
+    if (st == FT_OK && !finished)
         st = ft_ns_get_velocity(s, u, NULL, err);
-    if (st == FT_OK) {
+    if (st == FT_OK && !finished) {
         /* wake axis: j = k = n/2 (y = z = L/2), x/D from the centre */
         int nl = n < FT_VAL_LINE ? n : FT_VAL_LINE;
-        double xs[FT_VAL_LINE], us[FT_VAL_LINE];
+        double *xs = extra + X_LINE, *us = xs + FT_VAL_LINE;
         size_t row = ((size_t)(n / 2 - g.z0) * g.n[1] + (size_t)(n / 2)) * g.n[0];
         for (int i = 0; i < nl; i++) {
             xs[i] = i * dx - xc;
             us[i] = u[0][row + (size_t)i];
         }
-        st = ft_recirculation_length(xs, us, nl, 0.5, &r->wake, err);
-        r->n_line = nl;
-        if (r->line_x)
-            memcpy(r->line_x, xs, (size_t)nl * sizeof *xs);
-        if (r->line_u)
-            memcpy(r->line_u, us, (size_t)nl * sizeof *us);
+        st = ft_recirculation_length(xs, us, nl, 0.5, &extra[X_WAKE], err);
+        extra[X_NLINE] = nl;
+        if (st == FT_OK)
+            st = ft_val_store_finish(&store, &hs, err);
     }
+    if (st == FT_OK) {
+        r->cd = extra[X_CD];
+        r->wake = extra[X_WAKE];
+        r->n_line = (int)extra[X_NLINE];
+        if (r->line_x)
+            memcpy(r->line_x, extra + X_LINE, (size_t)r->n_line * sizeof *r->line_x);
+        if (r->line_u)
+            memcpy(r->line_u, extra + X_LINE + FT_VAL_LINE, (size_t)r->n_line * sizeof *r->line_u);
+    }
+    free(extra);
+    ft_val_series_free(&hs);
     for (int c = 0; c < 3; c++)
         free(u[c]);
     ft_ns_destroy(&s);
