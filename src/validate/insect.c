@@ -12,10 +12,12 @@
  * CFD to QS vertical force. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "flaptrim/case.h"
 #include "flaptrim/cfd_model.h"
+#include "flaptrim/output.h"
 #include "flaptrim/qs.h"
 #include "flaptrim/trim.h"
 #include "validate/internal.h"
@@ -40,13 +42,81 @@ static const insect_plan plans[FT_VAL_LEVELS] = {
 typedef struct {
     ft_val_case vc;
     double t_end; /* cycles */
+    /* the progressive history RUN_DIR/NAME/history.csv, one row a step
+     * (t/T, total -F_z [N]), flushed at every row; NULL: none */
+    FILE *hist;
+    char hist_path[FT_VAL_PATH];
+    int resuming, opened;
+    ft_status hist_status;
 } insect_progress;
+
+/* The rows of an earlier process that come before t (a resumed run's
+ * first step), kept; the file then reopened for appending. */
+static FILE *history_reopen(const char *path, double t)
+{
+    FILE *in = fopen(path, "r");
+    char tmp[FT_VAL_PATH + 16];
+    snprintf(tmp, sizeof tmp, "%s.cut", path);
+    FILE *out = fopen(tmp, "w");
+    if (!out) {
+        if (in)
+            fclose(in);
+        return NULL;
+    }
+    char line[256];
+    int header = 1;
+    while (in && fgets(line, sizeof line, in)) {
+        if (!header && !(strtod(line, NULL) < t - 1e-9))
+            break;
+        header = 0;
+        fputs(line, out);
+    }
+    if (in)
+        fclose(in);
+    if (header)
+        fputs("t_over_T,lift_N\n", out);
+    if (fclose(out) != 0 || rename(tmp, path) != 0)
+        return NULL;
+    return fopen(path, "a");
+}
 
 static void on_cfd_progress(void *ctx, const ft_cfd_progress_info *p)
 {
     insect_progress *ip = ctx;
-    if (!p->notice)
-        ft_val_case_step(&ip->vc, p->t, ip->t_end, p->steps);
+    if (p->notice) {
+        ft_val_case_resumed(&ip->vc, p->t, ip->t_end, p->notice);
+        return;
+    }
+    ip->vc.steps_here++;
+    ft_val_case_step(&ip->vc, p->t, ip->t_end, p->steps);
+    if (!ip->hist_path[0] || ip->hist_status != FT_OK)
+        return;
+    if (!ip->opened) {
+        ip->opened = 1;
+        if (ip->resuming)
+            ip->hist = history_reopen(ip->hist_path, p->t);
+        else if ((ip->hist = fopen(ip->hist_path, "w")) != NULL)
+            fputs("t_over_T,lift_N\n", ip->hist);
+    }
+    if (!ip->hist || fprintf(ip->hist, "%.10g,%.10g\n", p->t, p->lift_N) < 0 ||
+        fflush(ip->hist) != 0)
+        ip->hist_status = FT_EIO;
+}
+
+static int insect_stop(void *ctx)
+{
+    const insect_progress *ip = ctx;
+    const ft_validate_options *o = ip->vc.opt;
+    return (o->stop_requested && o->stop_requested(o->stop_ctx)) ||
+           (o->stop_after_steps > 0 && ip->vc.steps_here >= o->stop_after_steps);
+}
+
+static int file_exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f)
+        fclose(f);
+    return f != NULL;
 }
 
 /* Total vertical force −F_z [N] (wings + body) at each sample. */
@@ -112,27 +182,57 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
     co.box[0] = co.box[1] = co.box[2] = 3.5;
     co.min_cycles = co.max_cycles = p.cycles;
     co.threads = o->threads > 0 ? o->threads : 1;
-    co.checkpoint_path[0] = '\0';
     co.fields_dir[0] = '\0';
     co.n_field_phases = 0;
-    co.resume = 0;
     /* the full box: the side-force check below tests that the solver keeps
      * the mirror symmetry by itself; on the half box it is zero by
      * construction (tests/cfd/test_cfd_symmetry.c compares the two) */
     co.symmetry = FT_CFD_SYMMETRY_NONE;
     insect_progress ip;
+    memset(&ip, 0, sizeof ip);
     double work = (double)p.n * p.n * p.n * p.cycles * 550.0 * p.n / 48.0;
     ft_val_case_begin(&ip.vc, o, "insect", 1, work);
     ip.t_end = p.cycles;
     co.progress = on_cfd_progress;
     co.progress_ctx = &ip;
+    /* checkpoints (flaptrim/validate.h run_dir): the CFD model's own, of
+     * this run only (no warm start from another one); resumed when asked
+     * and there */
+    co.checkpoint_path[0] = '\0';
+    co.resume = co.warm_start = 0;
+    co.stop_requested = insect_stop;
+    co.stop_ctx = &ip;
+    co.stop_after_steps = 0;
+    co.case_hash = ft_case_run_hash(&c);
+    if (o->run_dir && o->run_dir[0]) {
+        char dir[FT_VAL_PATH], prev[FT_VAL_PATH + 8];
+        if (snprintf(dir, sizeof dir, "%s/insect_n%d_c%d", o->run_dir, p.n, p.cycles) >=
+                (int)sizeof dir ||
+            snprintf(co.checkpoint_path, sizeof co.checkpoint_path, "%s/checkpoint.h5", dir) >=
+                (int)sizeof co.checkpoint_path ||
+            snprintf(ip.hist_path, sizeof ip.hist_path, "%s/history.csv", dir) >=
+                (int)sizeof ip.hist_path)
+            st = ft_error_set(err, FT_EINVAL, "insect: run directory path too long: %s", dir);
+        if (st == FT_OK)
+            st = ft_mkdir_p(dir, err);
+        snprintf(prev, sizeof prev, "%s.prev", co.checkpoint_path);
+        co.resume = ip.resuming =
+            o->resume && (file_exists(co.checkpoint_path) || file_exists(prev));
+        co.checkpoint_every = o->checkpoint_every > 0 ? o->checkpoint_every : 200;
+    }
     ft_val_case_run(&ip.vc, 0, work, "hover at the QS trim, %d^3, %d cycles", p.n, p.cycles);
     r->grid = p.n;
-    st = ft_cfd_create(&co, &cfd, err);
+    if (st == FT_OK)
+        st = ft_cfd_create(&co, &cfd, err);
     if (st == FT_OK)
         st = ft_cycle_loads_create(FT_VAL_PHASES, &Lc, err);
     if (st == FT_OK)
         st = ft_aero_evaluate(cfd, &v, &tr.flight, &tr.kinematics, Lc, err);
+    if (ip.hist && fclose(ip.hist) != 0)
+        ip.hist_status = FT_EIO;
+    ip.hist = NULL;
+    if (st == FT_OK && ip.hist_status != FT_OK)
+        st = ft_error_set(err, FT_EIO, "insect: cannot write %s", ip.hist_path);
     ft_val_case_run_done(&ip.vc);
     if (st != FT_OK) {
         ft_error_prefix(err, "insect: CFD: ");
