@@ -89,8 +89,9 @@ typedef struct {
     const char *run_dir;
     int resume;
     int checkpoint_every; /* steps between checkpoints; 0: 200             */
-    long stop_after_steps; /* > 0: stop as if interrupted once this call
-                              has taken this many solver steps (testing) */
+    long stop_after_steps; /* > 0: stop as if interrupted once a case has
+                              taken this many solver steps in this call
+                              (testing; counted per case, from 0 in each) */
     /* Polled after every step (may be NULL): nonzero stops the run with a
      * checkpoint and FT_EINTERRUPT (the CLI's SIGINT/SIGTERM flag). */
     int (*stop_requested)(void *ctx);

@@ -111,7 +111,7 @@ int cmd_validate(int argc, char **argv)
          {"checkpoint-every", &every_s, NULL,
           "steps between checkpoints (default 200); keeps DIR/runs at any level"},
          {"stop-after-steps", &stop_s, NULL,
-          "testing: stop as if interrupted after N solver steps (exit 4)"}},
+          "testing: stop as if interrupted once a case has taken N solver steps (exit 4)"}},
         0};
     only = threads_s = insect = every_s = stop_s = NULL;
     quick = full = smoke = resume = 0;
