@@ -239,5 +239,11 @@ ft_status ft_val_store_finish(ft_val_store *st, const ft_val_series *ser, ft_err
     ft_status s2 = write_history(st, ser, err);
     if (s2 == FT_OK)
         s2 = write_checkpoint(st, NULL, ser, 1, err);
+    /* the results are whole in PATH now; PATH.prev, the last solver state,
+     * is the bulk of the run's disk and of no more use */
+    char prev[FT_VAL_PATH + 8];
+    snprintf(prev, sizeof prev, "%s.prev", st->ckpt);
+    if (s2 == FT_OK)
+        remove(prev);
     return s2;
 }
