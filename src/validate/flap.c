@@ -204,13 +204,8 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
         if (st == FT_OK && found)
             st = ft_val_store_load_state(&store, s, err);
     }
-    if (st == FT_OK && found) {
-        char line[FT_VAL_PATH + 64];
-        double t0 = finished ? T : ft_ns_time(s);
-        snprintf(line, sizeof line, "%s at t/T = %.4g from %s", finished ? "taken whole" : "resumed",
-                 t0, store.ckpt);
-        ft_val_case_resumed(vc, t0, T, line);
-    }
+    if (st == FT_OK && found)
+        ft_val_store_announce(&store, s, finished, T, "t/T", 1.0);
     while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         /* land on every cycle boundary */
         double t = ft_ns_time(s), next = floor(t + 1e-8) + 1.0;

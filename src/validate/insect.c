@@ -111,13 +111,6 @@ static int insect_stop(void *ctx)
            (o->stop_after_steps > 0 && ip->vc.steps_here >= o->stop_after_steps);
 }
 
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f)
-        fclose(f);
-    return f != NULL;
-}
 
 /* Total vertical force −F_z [N] (wings + body) at each sample. */
 static void vertical_history(const ft_cycle_loads *L, double *out)
@@ -217,7 +210,7 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
             st = ft_mkdir_p(dir, err);
         snprintf(prev, sizeof prev, "%s.prev", co.checkpoint_path);
         co.resume = ip.resuming =
-            o->resume && (file_exists(co.checkpoint_path) || file_exists(prev));
+            o->resume && (ft_file_exists(co.checkpoint_path) || ft_file_exists(prev));
         co.checkpoint_every = o->checkpoint_every > 0 ? o->checkpoint_every : 200;
     }
     ft_val_case_run(&ip.vc, 0, work, "hover at the QS trim, %d^3, %d cycles", p.n, p.cycles);

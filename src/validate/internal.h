@@ -101,6 +101,7 @@ uint64_t ft_val_run_hash(const char *tag, const ft_ns_options *so, const double 
 typedef struct {
     ft_val_case *vc;
     char ckpt[FT_VAL_PATH], hist[FT_VAL_PATH]; /* "" : no files          */
+    char from[FT_VAL_PATH + 8]; /* the checkpoint a load read (PATH or PATH.prev) */
     uint64_t hash;
     long steps;      /* steps of the run, resumed ones included */
     long hist_step;  /* step of the last history write          */
@@ -119,6 +120,12 @@ ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, in
 /* The solver state of that (unfinished) checkpoint into s, a solver set up
  * as the run's was. */
 ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *err);
+
+/* Tell the progress callback that the run was resumed (the solver s at
+ * its checkpoint's time) or taken whole (finished), with the time in the
+ * case's unit (solver time / scale, named `unit`). */
+void ft_val_store_announce(const ft_val_store *st, const ft_ns_solver *s, int finished,
+                           double t_end, const char *unit, double scale);
 
 enum { FT_VAL_AT_SAMPLE = 1, FT_VAL_AT_CYCLE = 2 };
 /* After each step, the series updated: the history at a sample, a cycle

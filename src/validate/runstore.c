@@ -93,14 +93,6 @@ ft_status ft_val_store_open(ft_val_store *st, ft_val_case *vc, const char *name,
     return ft_mkdir_p(dir, err);
 }
 
-static int exists(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f)
-        fclose(f);
-    return f != NULL;
-}
-
 ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, int *finished,
                             ft_error *err)
 {
@@ -109,12 +101,13 @@ ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, in
         return FT_OK;
     char prev[FT_VAL_PATH + 8];
     snprintf(prev, sizeof prev, "%s.prev", st->ckpt);
-    if (!exists(st->ckpt) && !exists(prev))
+    if (!ft_file_exists(st->ckpt) && !ft_file_exists(prev))
         return FT_OK; /* the run had not begun */
     ft_ckpt_reader *rd = NULL;
     ft_status st2 = ft_ckpt_open_latest(st->ckpt, st->hash, 0, &rd, NULL, err);
     if (st2 != FT_OK)
         return st2;
+    snprintf(st->from, sizeof st->from, "%s", ft_ckpt_reader_path(rd));
     int64_t version = 0, fin = 0, steps = 0;
     size_t rank = 0, dims[FT_CKPT_MAX_RANK];
     bool cplx = false;
@@ -164,6 +157,16 @@ ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *e
         st2 = ft_ns_state_read(s, rd, err);
     ft_ckpt_reader_close(&rd);
     return st2;
+}
+
+void ft_val_store_announce(const ft_val_store *st, const ft_ns_solver *s, int finished,
+                           double t_end, const char *unit, double scale)
+{
+    const double t0 = finished ? t_end : ft_ns_time(s);
+    char line[FT_VAL_PATH + 96];
+    snprintf(line, sizeof line, "%s at %s = %.4g from %s", finished ? "taken whole" : "resumed",
+             unit, t0 / scale, st->from);
+    ft_val_case_resumed(st->vc, t0, t_end, line);
 }
 
 static ft_status write_history(ft_val_store *st, const ft_val_series *ser, ft_error *err)

@@ -120,13 +120,8 @@ static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, d
         if (st == FT_OK && found)
             st = ft_val_store_load_state(&store, s, err);
     }
-    if (st == FT_OK && found) {
-        char line[FT_VAL_PATH + 64];
-        double t0 = finished ? T : ft_ns_time(s);
-        snprintf(line, sizeof line, "%s at t U/D = %.4g from %s", finished ? "taken whole" : "resumed",
-                 t0, store.ckpt);
-        ft_val_case_resumed(vc, t0, T, line);
-    }
+    if (st == FT_OK && found)
+        ft_val_store_announce(&store, s, finished, T, "t U/D", 1.0);
     ft_ns_loads l;
     while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         double t = ft_ns_time(s), cap = T - t;

@@ -119,13 +119,8 @@ ft_status ft_validate_impulsive_wing(const ft_validate_options *o, ft_validate_w
         if (st == FT_OK && found)
             st = ft_val_store_load_state(&store, s, err);
     }
-    if (st == FT_OK && found) {
-        char line[FT_VAL_PATH + 64];
-        double t0 = finished ? T : ft_ns_time(s);
-        snprintf(line, sizeof line, "%s at t U/c = %.4g from %s", finished ? "taken whole" : "resumed",
-                 t0 / cbar, store.ckpt);
-        ft_val_case_resumed(&vc, t0, T, line);
-    }
+    if (st == FT_OK && found)
+        ft_val_store_announce(&store, s, finished, T, "t U/c", cbar);
     while (st == FT_OK && !finished && hs.n < ns) {
         double tk = T * (double)(hs.n + 1) / ns;
         unsigned at = 0;
