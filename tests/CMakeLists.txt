@@ -54,6 +54,7 @@ ft_add_test(cfd/test_cfd_insect)
 ft_add_test(cfd/test_cfd_frame)
 ft_add_test(cfd/test_cfd_restart PRIVATE_UNITS)
 ft_add_test(validate/test_validate)
+ft_add_test(validate/test_validate_resume)
 # the test's own spectral divergence of the field files
 target_link_libraries(test_cfd_restart PRIVATE PkgConfig::FFTW3)
 ft_add_test(cfd/test_cfd_warm)
