@@ -193,19 +193,10 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
     ft_val_series sr = {.m = 4, .header = "t_over_T,lift_N,drag_N,power_W"};
     ft_val_store store;
     ft_ns_solver *s = NULL;
-    int id = 0, found = 0, finished = 0;
-    st = ft_val_store_open(&store, vc, name, ft_val_run_hash("flap", &so, idv, 11), NULL, 0, err);
-    if (st == FT_OK)
-        st = ft_val_store_load(&store, &sr, &found, &finished, err);
-    if (st == FT_OK && !finished) {
-        st = ft_ns_create(&so, &s, err);
-        if (st == FT_OK)
-            st = ft_cfd_add_wing(s, &w, &id, err);
-        if (st == FT_OK && found)
-            st = ft_val_store_load_state(&store, s, err);
-    }
-    if (st == FT_OK && found)
-        ft_val_store_announce(&store, s, finished, T, "t/T", 1.0);
+    int id = 0, finished = 0;
+    const ft_val_run run = {name, ft_val_run_hash("flap", &so, idv, 11), NULL, 0, &so,
+                            ft_val_add_wing, &w, T, "t/T", 1.0};
+    st = ft_val_store_begin(&store, vc, &run, &sr, &s, &id, &finished, err);
     while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         /* land on every cycle boundary */
         double t = ft_ns_time(s), next = floor(t + 1e-8) + 1.0;

@@ -110,22 +110,33 @@ typedef struct {
     size_t n_extra;
 } ft_val_store;
 
-ft_status ft_val_store_open(ft_val_store *st, ft_val_case *vc, const char *name, uint64_t hash,
-                            double *extra, size_t n_extra, ft_error *err);
-/* With `resume`: this run's checkpoint, if any, into ser, extra and
- * st->steps; *found = 1 then, and *finished = 1 when the run was over
- * (nothing left to step). */
-ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, int *finished,
-                            ft_error *err);
-/* The solver state of that (unfinished) checkpoint into s, a solver set up
- * as the run's was. */
-ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *err);
+/* How a run is set up and named, for ft_val_store_begin. */
+typedef struct {
+    const char *name; /* RUN_DIR/NAME                                   */
+    uint64_t hash;    /* ft_val_run_hash                                */
+    double *extra;    /* results beyond the history (may be NULL)       */
+    size_t n_extra;
+    const ft_ns_options *so;
+    /* the run's solid parts into s (part id of the loads in *id) */
+    ft_status (*add_parts)(ft_ns_solver *s, void *ctx, int *id, ft_error *err);
+    void *ctx;
+    double t_end;     /* solver time at the run's end                   */
+    const char *unit; /* the time the notices print: solver time / scale */
+    double scale;
+} ft_val_run;
 
-/* Tell the progress callback that the run was resumed (the solver s at
- * its checkpoint's time) or taken whole (finished), with the time in the
- * case's unit (solver time / scale, named `unit`). */
-void ft_val_store_announce(const ft_val_store *st, const ft_ns_solver *s, int finished,
-                           double t_end, const char *unit, double scale);
+/* The start of a run: its files opened, its checkpoint read when resuming
+ * (the history into ser, the results into extra, the steps into
+ * st->steps) and, unless the run is finished (*finished = 1, *s NULL:
+ * everything is in ser and extra), the solver created with its parts
+ * and, from that checkpoint, its state; a resumed or finished run is
+ * announced to the progress callback. */
+ft_status ft_val_store_begin(ft_val_store *st, ft_val_case *vc, const ft_val_run *run,
+                             ft_val_series *ser, ft_ns_solver **s, int *id, int *finished,
+                             ft_error *err);
+
+/* ft_val_run.add_parts for one ft_cfd_wing (ctx). */
+ft_status ft_val_add_wing(ft_ns_solver *s, void *ctx, int *id, ft_error *err);
 
 enum { FT_VAL_AT_SAMPLE = 1, FT_VAL_AT_CYCLE = 2 };
 /* After each step, the series updated: the history at a sample, a cycle

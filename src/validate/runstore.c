@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "cfd/checkpoint_state.h"
+#include "flaptrim/cfd_masks.h"
 #include "flaptrim/output.h"
 #include "io/checkpoint.h"
 #include "io/hash.h"
@@ -73,7 +74,7 @@ uint64_t ft_val_run_hash(const char *tag, const ft_ns_options *so, const double 
     return mix(h, v, n);
 }
 
-ft_status ft_val_store_open(ft_val_store *st, ft_val_case *vc, const char *name, uint64_t hash,
+static ft_status store_open(ft_val_store *st, ft_val_case *vc, const char *name, uint64_t hash,
                             double *extra, size_t n_extra, ft_error *err)
 {
     memset(st, 0, sizeof *st);
@@ -93,7 +94,7 @@ ft_status ft_val_store_open(ft_val_store *st, ft_val_case *vc, const char *name,
     return ft_mkdir_p(dir, err);
 }
 
-ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, int *finished,
+static ft_status store_load(ft_val_store *st, ft_val_series *ser, int *found, int *finished,
                             ft_error *err)
 {
     *found = *finished = 0;
@@ -149,7 +150,7 @@ ft_status ft_val_store_load(ft_val_store *st, ft_val_series *ser, int *found, in
     return FT_OK;
 }
 
-ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *err)
+static ft_status store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *err)
 {
     ft_ckpt_reader *rd = NULL;
     ft_status st2 = ft_ckpt_open_latest(st->ckpt, st->hash, 0, &rd, NULL, err);
@@ -159,7 +160,7 @@ ft_status ft_val_store_load_state(ft_val_store *st, ft_ns_solver *s, ft_error *e
     return st2;
 }
 
-void ft_val_store_announce(const ft_val_store *st, const ft_ns_solver *s, int finished,
+static void store_announce(const ft_val_store *st, const ft_ns_solver *s, int finished,
                            double t_end, const char *unit, double scale)
 {
     const double t0 = finished ? t_end : ft_ns_time(s);
@@ -167,6 +168,33 @@ void ft_val_store_announce(const ft_val_store *st, const ft_ns_solver *s, int fi
     snprintf(line, sizeof line, "%s at %s = %.4g from %s", finished ? "taken whole" : "resumed",
              unit, t0 / scale, st->from);
     ft_val_case_resumed(st->vc, t0, t_end, line);
+}
+
+ft_status ft_val_store_begin(ft_val_store *st, ft_val_case *vc, const ft_val_run *run,
+                             ft_val_series *ser, ft_ns_solver **s, int *id, int *finished,
+                             ft_error *err)
+{
+    *s = NULL;
+    *id = 0;
+    int found = 0;
+    ft_status s2 = store_open(st, vc, run->name, run->hash, run->extra, run->n_extra, err);
+    if (s2 == FT_OK)
+        s2 = store_load(st, ser, &found, finished, err);
+    if (s2 == FT_OK && !*finished) {
+        s2 = ft_ns_create(run->so, s, err);
+        if (s2 == FT_OK)
+            s2 = run->add_parts(*s, run->ctx, id, err);
+        if (s2 == FT_OK && found)
+            s2 = store_load_state(st, *s, err);
+    }
+    if (s2 == FT_OK && found)
+        store_announce(st, *s, *finished, run->t_end, run->unit, run->scale);
+    return s2;
+}
+
+ft_status ft_val_add_wing(ft_ns_solver *s, void *ctx, int *id, ft_error *err)
+{
+    return ft_cfd_add_wing(s, ctx, id, err);
 }
 
 static ft_status write_history(ft_val_store *st, const ft_val_series *ser, ft_error *err)

@@ -69,6 +69,11 @@ typedef struct {
     double *line_x, *line_u; /* caller's arrays of FT_VAL_LINE, may be NULL */
 } sphere_run;
 
+static ft_status add_sphere(ft_ns_solver *s, void *ctx, int *id, ft_error *err)
+{
+    return ft_ns_add_ellipsoid(s, ctx, id, err);
+}
+
 static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, double box,
                          double re, sphere_run *r, ft_error *err)
 {
@@ -103,25 +108,15 @@ static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, d
     ft_val_series hs = {.m = 2, .header = "t_U_over_D,C_D"};
     ft_val_store store;
     ft_ns_solver *s = NULL;
-    int id = 0, found = 0, finished = 0;
+    int id = 0, finished = 0;
     char name[64];
     snprintf(name, sizeof name, "sphere_re%g_n%d", re, n);
     const double idv[] = {re, T, xc, e.smoothing};
+    const ft_val_run run = {name, ft_val_run_hash("sphere", &so, idv, 4), extra,
+                            X_LINE + 2 * FT_VAL_LINE, &so, add_sphere, &e, T, "t U/D", 1.0};
     ft_status st = extra ? FT_OK : ft_error_set(err, FT_ENOMEM, "sphere: out of memory");
     if (st == FT_OK)
-        st = ft_val_store_open(&store, vc, name, ft_val_run_hash("sphere", &so, idv, 4), extra,
-                               X_LINE + 2 * FT_VAL_LINE, err);
-    if (st == FT_OK)
-        st = ft_val_store_load(&store, &hs, &found, &finished, err);
-    if (st == FT_OK && !finished) {
-        st = ft_ns_create(&so, &s, err);
-        if (st == FT_OK)
-            st = ft_ns_add_ellipsoid(s, &e, &id, err);
-        if (st == FT_OK && found)
-            st = ft_val_store_load_state(&store, s, err);
-    }
-    if (st == FT_OK && found)
-        ft_val_store_announce(&store, s, finished, T, "t U/D", 1.0);
+        st = ft_val_store_begin(&store, vc, &run, &hs, &s, &id, &finished, err);
     ft_ns_loads l;
     while (st == FT_OK && !finished && ft_ns_time(s) < T - 1e-8) {
         double t = ft_ns_time(s), cap = T - t;

@@ -106,21 +106,12 @@ ft_status ft_validate_impulsive_wing(const ft_validate_options *o, ft_validate_w
     ft_val_series hs = {.m = 3, .header = "t_U_over_c,C_L,C_D"};
     ft_val_store store;
     ft_ns_solver *s = NULL;
-    int id = 0, found = 0, finished = 0;
+    int id = 0, finished = 0;
     char name[64];
     snprintf(name, sizeof name, "wing_%dx%dx%d", p.n[0], p.n[1], p.n[2]);
-    st = ft_val_store_open(&store, &vc, name, ft_val_run_hash("wing", &so, idv, 12), NULL, 0, err);
-    if (st == FT_OK)
-        st = ft_val_store_load(&store, &hs, &found, &finished, err);
-    if (st == FT_OK && !finished) {
-        st = ft_ns_create(&so, &s, err);
-        if (st == FT_OK)
-            st = ft_cfd_add_wing(s, &w, &id, err);
-        if (st == FT_OK && found)
-            st = ft_val_store_load_state(&store, s, err);
-    }
-    if (st == FT_OK && found)
-        ft_val_store_announce(&store, s, finished, T, "t U/c", cbar);
+    const ft_val_run run = {name, ft_val_run_hash("wing", &so, idv, 12), NULL, 0, &so,
+                            ft_val_add_wing, &w, T, "t U/c", cbar};
+    st = ft_val_store_begin(&store, &vc, &run, &hs, &s, &id, &finished, err);
     while (st == FT_OK && !finished && hs.n < ns) {
         double tk = T * (double)(hs.n + 1) / ns;
         unsigned at = 0;
