@@ -231,7 +231,10 @@ static ft_status observe(void *vctx, const ft_couple_iteration *it, const ft_kin
     cJSON_AddItemToObject(done, "kinematics", ft_kinematics_json(kin));
     cJSON_AddItemToObject(done, "exact", start_exact_json(&s->start));
     cJSON_AddStringToObject(done, "hf_identity", s->identity);
-    cJSON_AddNumberToObject(done, "hf_seconds", k < MAX_IT ? s->log->seconds[k] : it->hf_seconds);
+    /* exact: cJSON's %.15g keeps a number only to within an ulp, and a
+     * resumed run reports the stored time as the stopped run did */
+    cJSON_AddItemToObject(done, "hf_seconds",
+                          ft_json_exact(k < MAX_IT ? s->log->seconds[k] : it->hf_seconds));
     cJSON_AddNumberToObject(done, "hf_cycles", k < MAX_IT ? s->log->cycles[k] : 0);
     cJSON_AddItemToObject(done, "hf_loads", loads);
     if (st == FT_OK && !ft_study_path(path, dir, "done.json"))
@@ -335,7 +338,7 @@ static int cached(void *vctx, int k, ft_couple_start *start, ft_cycle_loads *hf)
     double x = 0.0;
     if (ok) {
         lg->cycles[k] = ft_json_get_number(done, "hf_cycles", &x, &err) == FT_OK ? (int)x : 0;
-        lg->seconds[k] = ft_json_get_number(done, "hf_seconds", &x, &err) == FT_OK ? x : 0.0;
+        lg->seconds[k] = ft_json_exact_get(done, "hf_seconds", &x) ? x : 0.0;
     }
     cJSON_Delete(done);
     s->start = *start;
