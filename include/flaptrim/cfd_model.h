@@ -90,8 +90,10 @@ typedef struct {
     double cfl;            /* (default 0.2)                                     */
     ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
     ft_cfd_symmetry symmetry; /* half box when symmetric (default AUTO)         */
-    double thickness;      /* wing thickness [R]; 0: 1 grid spacing             */
-    double smoothing;      /* mask edge half-width [R]; 0: half a grid spacing  */
+    double thickness;      /* wing thickness [R]; 0: mask_thickness grid spacings */
+    double smoothing;      /* mask edge half-width [R]; 0: mask_smoothing ones   */
+    double mask_thickness; /* plate thickness in grid spacings (default 1)      */
+    double mask_smoothing; /* edge half-width in grid spacings (default 0.5)    */
     double sponge;         /* sponge layer thickness [R] (default 0.3)          */
     double c_sponge;       /* sponge time constant [1/f] (default 0.05)         */
     int min_cycles;        /* (default 2)                                       */

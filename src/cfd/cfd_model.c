@@ -120,10 +120,8 @@ static void wing_of(const cfd_state *q, const ft_aero_input *in, ft_cfd_wing *wi
     w.frequency = in->kinematics->frequency;
     memcpy(w.hinge_right, v->hinge[0], sizeof w.hinge_right);
     memcpy(w.origin, origin, sizeof w.origin);
-    double t_auto, h_auto;
-    ft_cfd_wing_default_mask(dx, &t_auto, &h_auto);
-    w.thickness = q->opt.thickness > 0.0 ? q->opt.thickness : t_auto;
-    w.smoothing = q->opt.smoothing > 0.0 ? q->opt.smoothing : h_auto;
+    w.thickness = q->opt.thickness > 0.0 ? q->opt.thickness : q->opt.mask_thickness * dx;
+    w.smoothing = q->opt.smoothing > 0.0 ? q->opt.smoothing : q->opt.mask_smoothing * dx;
     w.side = FT_WING_RIGHT;
     w.motion = in->kinematics->wing[FT_WING_RIGHT];
     *wing = w;

@@ -86,6 +86,8 @@ ft_status ft_cfd_options_check(const ft_cfd_options *o, ft_error *err)
         {"points_per_chord", o->points_per_chord, 0.0, HUGE_VAL, FT_LO_OPEN},
         {"clearance", o->clearance, 0.0, HUGE_VAL, 0},
         {"c_eta", o->c_eta, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"mask_thickness", o->mask_thickness, 0.0, HUGE_VAL, FT_LO_OPEN},
+        {"mask_smoothing", o->mask_smoothing, 0.0, HUGE_VAL, FT_LO_OPEN},
         {"cfl", o->cfl, 0.0, HUGE_VAL, FT_LO_OPEN},
         {"periodic_tol", o->periodic_tol, 0.0, HUGE_VAL, FT_LO_OPEN},
     };

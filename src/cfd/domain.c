@@ -188,13 +188,13 @@ ft_status ft_cfd_domain_resolve(const ft_cfd_options *o, const ft_vehicle *v,
                             "cfd.nx, cfd.ny, cfd.nz: give all three, or none (0: from "
                             "cfd.points_per_chord)");
     double R = v->wing.spec.length, cbar = v->wing.mean_chord / R;
-    /* the plate the mask will draw: 1 dx thick, half-width dx/2 unless set */
+    /* the plate the mask will draw (cfd_model.c wing_of) */
     double dx_guess = auto_n ? cbar / o->points_per_chord
                       : auto_box ? 0.0
                                  : fmax(o->box[0] / o->n[0],
                                         fmax(o->box[1] / o->n[1], o->box[2] / o->n[2]));
-    double t = o->thickness > 0.0 ? o->thickness : dx_guess;
-    double h = o->smoothing > 0.0 ? o->smoothing : 0.5 * dx_guess;
+    double t = o->thickness > 0.0 ? o->thickness : o->mask_thickness * dx_guess;
+    double h = o->smoothing > 0.0 ? o->smoothing : o->mask_smoothing * dx_guess;
     double lo[3], hi[3];
     ft_status st = ft_cfd_swept_bounds(v, k, o->body, 0.5 * t + h, lo, hi, err);
     if (st != FT_OK)

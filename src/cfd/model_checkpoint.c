@@ -46,8 +46,8 @@ uint64_t ft_cfd_model_hash(const ft_cfd_options *o, const ft_ns_options *so,
     h = mix(h, so->frame_rotation, 3);
     h = mix_int(h, so->impose_mean_flow);
     h = mix(h, o->origin, 3);
-    const double mv[] = {o->thickness, o->smoothing};
-    h = mix(h, mv, 2);
+    const double mv[] = {o->thickness, o->smoothing, o->mask_thickness, o->mask_smoothing};
+    h = mix(h, mv, 4);
     h = mix_int(h, o->body);
     h = mix_int(h, o->n_field_phases);
     h = mix(h, o->field_phases, (size_t)o->n_field_phases);

@@ -22,6 +22,7 @@
 #include "case/case_keys.h"
 #include "flaptrim/case.h"
 #include "flaptrim/cfd_levels.h"
+#include "flaptrim/cfd_masks.h"
 #include "flaptrim/cfd_model.h"
 #include "flaptrim/couple.h"
 #include "flaptrim/qs.h"
@@ -195,6 +196,12 @@ static void test_cfd_check(void **state)
     ft_cfd_options o;
     ft_cfd_options_default(&o);
     assert_int_equal(ft_cfd_options_check(&o, &err), FT_OK);
+    /* the plate the validation cases draw (ft_cfd_wing_default_mask) is
+     * the table's default plate */
+    double t, h;
+    ft_cfd_wing_default_mask(0.25, &t, &h);
+    assert_true(t == o.mask_thickness * 0.25);
+    assert_true(h == o.mask_smoothing * 0.25);
     o.n[1] = 8;
     o.clearance = 0.0;
     o.min_cycles = o.max_cycles = 1;
@@ -208,6 +215,8 @@ static void test_cfd_check(void **state)
     CFD_REFUSES(clearance, beyond(0.0, -1.0), "clearance");
     CFD_REFUSES(c_eta, 0.0, "c_eta");
     CFD_REFUSES(cfl, 0.0, "cfl");
+    CFD_REFUSES(mask_thickness, 0.0, "mask_thickness");
+    CFD_REFUSES(mask_smoothing, beyond(0.0, -1.0), "mask_smoothing");
     CFD_REFUSES(periodic_tol, 0.0, "periodic_tol");
     CFD_REFUSES(min_cycles, 0, "min_cycles");
     CFD_REFUSES(max_cycles, 1, "max_cycles|min_cycles"); /* below the default min 2 */
