@@ -7,7 +7,7 @@
 # of gyration, C = 2 F / (rho (Omega r2 R)^2 S); lift -Fz (stroke plane
 # horizontal), drag against the motion; window phi in [-20, 60] deg (after
 # 70 deg of travel, 1.9 cbar at r2, past the start transient; before the
-# wings near each other at the end of the stroke).
+# wings near each other at the end of the stroke): revolving_coeffs.py.
 # usage: bench/studies/revolving_wing.sh BUILD_DIR OUT_DIR [PPC] [THREADS] [SCHEME] [RE...]
 set -euo pipefail
 ft=$1/flaptrim out=$2 ppc=${3:-6.5} threads=${4:-1} scheme=${5:-ab2}
@@ -25,29 +25,12 @@ for re in "${res[@]}"; do
             --set cfd.threads=$threads --set cfd.warm_start=false -o "$d-cfd" 2>"$d-cfd.log" >/dev/null
     done
 done
-python3 - "$out" "${res[@]}" <<'PY'
-import csv, math, os, sys
-out, res = sys.argv[1], sys.argv[2:]
-rho, R, S, r2 = 1.225, 3e-3, 3.2143e-6, 0.5432
-def window(path, f):
-    """Mean right-wing lift and drag coefficients over phi in [-20, 60] deg."""
-    om = math.pi * f                    # 180 deg per period
-    q = 0.5 * rho * (om * r2 * R) ** 2 * S
-    cl = cd = n = 0
-    with open(path) as fh:
-        for row in csv.DictReader(fh):
-            phi = float(row["right_phi_deg"])
-            if -20.0 <= phi <= 60.0:
-                p = math.radians(phi)
-                fx, fy, fz = (float(row["right_F%s_N" % c]) for c in "xyz")
-                cl += -fz / q
-                cd += -(fx * math.cos(p) - fy * math.sin(p)) / q
-                n += 1
-    return cl / n, cd / n
-def fit(a):
-    a = math.radians(a)
-    return (0.225 + 1.58 * math.sin(2.13 * a - math.radians(7.20)),
-            1.92 - 1.55 * math.cos(2.04 * a - math.radians(9.82)))
+here=$(dirname "$0")
+python3 - "$here" "$out" "${res[@]}" <<'PY'
+import os, sys
+sys.path.insert(0, sys.argv[1])
+from revolving_coeffs import window, fit
+out, res = sys.argv[2], sys.argv[3:]
 print("Re  alpha  CL_cfd  CL_qs  CL_fit   CD_cfd  CD_qs  CD_fit   CL_cfd/fit CD_cfd/fit")
 for re in res:
     f = float(re) / 0.3757
