@@ -66,6 +66,23 @@ static ft_status optional_int(const ft_ckpt_reader *r, const char *name, int64_t
     return ft_ckpt_has(r, name) ? ft_ckpt_get_int64(r, name, v, err) : FT_OK;
 }
 
+/* The checkpoint was written with another value of the [cfd] choice `key`
+ * (the time scheme, the precision): a resume must use the same one. */
+static const char *scheme_name(int v) { return ft_ns_scheme_name((ft_ns_scheme)v); }
+static const char *precision_name(int v) { return ft_ns_precision_name((ft_ns_precision)v); }
+
+static ft_status refuse_choice(const ft_ckpt_reader *r, const char *before, const char *after,
+                               const char *key, int64_t got, int64_t count, int want,
+                               const char *(*name)(int), ft_error *err)
+{
+    return ft_error_set(err, FT_EINVAL,
+                        "%s: the checkpoint was written %s%s%s, this run uses %s ([cfd] %s); "
+                        "resume with the same %s",
+                        ft_ckpt_reader_path(r), before,
+                        got >= 0 && got < count ? name((int)got) : "(unknown)", after, name(want),
+                        key, key);
+}
+
 static const char *box_kind(int64_t mirror)
 {
     return mirror ? "the half box of a mirror-symmetric case (symmetry)" : "the full box";
@@ -302,26 +319,13 @@ static ft_status read_small(const ft_ns_solver *s, const ft_ckpt_reader *r, stat
     if ((st = optional_int(r, "ns_scheme", FT_NS_SCHEME_AB2, &scheme, err)) != FT_OK ||
         (st = optional_int(r, "ns_precision", FT_NS_PRECISION_DOUBLE, &precision, err)) != FT_OK)
         return st;
-    if (scheme != (int64_t)s->opt.scheme) {
-        const char *name = scheme >= 0 && scheme < FT_NS_SCHEME_COUNT
-                               ? ft_ns_scheme_name((ft_ns_scheme)scheme)
-                               : NULL;
-        return ft_error_set(err, FT_EINVAL,
-                            "%s: the checkpoint was written by the time scheme %s, this run "
-                            "uses %s ([cfd] scheme); resume with the same scheme",
-                            ft_ckpt_reader_path(r), name ? name : "(unknown)",
-                            ft_ns_scheme_name(s->opt.scheme));
-    }
-    if (precision != (int64_t)s->opt.precision) {
-        const char *name = precision >= 0 && precision < FT_NS_PRECISION_COUNT
-                               ? ft_ns_precision_name((ft_ns_precision)precision)
-                               : NULL;
-        return ft_error_set(err, FT_EINVAL,
-                            "%s: the checkpoint was written in %s precision, this run uses %s "
-                            "([cfd] precision); resume with the same precision",
-                            ft_ckpt_reader_path(r), name ? name : "(unknown)",
-                            ft_ns_precision_name(s->opt.precision));
-    }
+    if (scheme != (int64_t)s->opt.scheme)
+        return refuse_choice(r, "by the time scheme ", "", "scheme", scheme,
+                             (int64_t)FT_NS_SCHEME_COUNT, s->opt.scheme, scheme_name, err);
+    if (precision != (int64_t)s->opt.precision)
+        return refuse_choice(r, "in ", " precision", "precision", precision,
+                             (int64_t)FT_NS_PRECISION_COUNT, s->opt.precision, precision_name,
+                             err);
     if (ft_ckpt_has(r, "ns_umax_step") &&
         (st = ft_ckpt_get_array(r, "ns_umax_step", 1, &three, v->umax_step, err)) != FT_OK)
         return st;
