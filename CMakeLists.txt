@@ -36,7 +36,11 @@ if(FLAPTRIM_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(FLAPTRIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -O1 in the Debug build (the sanitizers' own advice for usable speed): the
+  # sanitized suite ran in 251 s instead of 456 s at -O0 on 2 cores
+  # (docs/reliability.md); a sanitized Release build keeps its -O2.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+                      $<$<CONFIG:Debug>:-O1>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # The fuzz build instruments everything for libFuzzer, ASan and UBSan
