@@ -66,6 +66,12 @@ typedef void (*ft_validate_progress_fn)(void *ctx, const ft_validate_progress *p
 typedef struct {
     ft_validate_level level;
     int threads; /* solver threads (default 1)         */
+    /* Multiplies every case's penalization constant C_eta (1, the default:
+     * the rules each case documents). A sensitivity knob: below 1 the
+     * plates leak less (w/U ~ C_eta U dC_p / 2t, docs/theory.md 9) and the
+     * explicit steps shrink with C_eta; case 4's fixed-step time study
+     * needs >= 0.89 (its steps sit just under 0.9 C_eta). > 0. */
+    double c_eta_scale;
     /* Case file of the insect in case 5; NULL or "": the built-in
      * defaults, which are those of examples/drosophila.ini. */
     const char *insect_case;
@@ -236,6 +242,7 @@ typedef struct {
     int grid[3];
     double box[3];      /* [R]                                       */
     double chord_cells; /* mean chord / Δx                            */
+    double c_eta;       /* penalization constant used [R/U]           */
     double alpha_deg, re, aspect_ratio;
     int n;                  /* samples of the histories                   */
     double tc[FT_VAL_HIST]; /* t U / c̄                                    */

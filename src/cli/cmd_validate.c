@@ -83,7 +83,7 @@ static int parse_count(const char *s, long *out)
 
 int cmd_validate(int argc, char **argv)
 {
-    static const char *only, *threads_s, *insect, *every_s, *stop_s;
+    static const char *only, *threads_s, *insect, *every_s, *stop_s, *ceta_s;
     static int quick, full, smoke, resume;
     static const cli_command cmd = {
         "validate",
@@ -98,7 +98,8 @@ int cmd_validate(int argc, char **argv)
         "back, the one in flight goes on from its checkpoint, the outputs are those of\n"
         "a run never stopped.",
         "flaptrim validate [--smoke|--quick|--full] [-o DIR] [--only CASE[,CASE]...] "
-        "[--threads N] [--insect CASE.ini] [--resume] [--checkpoint-every N] [-q] [--json]",
+        "[--threads N] [--insect CASE.ini] [--c-eta-scale F] [--resume] [--checkpoint-every N] "
+        "[-q] [--json]",
         {{"quick", NULL, &quick, "quick level (default): coarse grids, minutes"},
          {"full", NULL, &full, "publication level: fine grids, hours"},
          {"smoke", NULL, &smoke, "smoke level: seconds, loose tolerances (sanitizer builds)"},
@@ -107,13 +108,16 @@ int cmd_validate(int argc, char **argv)
          {"insect", &insect, NULL,
           "case file of the insect of case 5 (default: the built-in "
           "baseline of examples/drosophila.ini)"},
+         {"c-eta-scale", &ceta_s, NULL,
+          "multiply every case's penalization constant C_eta by F > 0 (default 1): the "
+          "penalization sensitivity of the checks (docs/validation.md)"},
          {"resume", NULL, &resume, "continue the runs of DIR/runs (same level, same outputs)"},
          {"checkpoint-every", &every_s, NULL,
           "steps between checkpoints (default 200); keeps DIR/runs at any level"},
          {"stop-after-steps", &stop_s, NULL,
           "testing: stop as if interrupted once a case has taken N solver steps (exit 4)"}},
         0};
-    only = threads_s = insect = every_s = stop_s = NULL;
+    only = threads_s = insect = every_s = stop_s = ceta_s = NULL;
     quick = full = smoke = resume = 0;
     cli_args a;
     int rc = cli_parse(&cmd, argc, argv, &a);
@@ -145,6 +149,16 @@ int cmd_validate(int argc, char **argv)
             return EXIT_BAD_INPUT;
         }
         o.threads = (int)t;
+    }
+    if (ceta_s) {
+        char *end;
+        double f = strtod(ceta_s, &end);
+        if (end == ceta_s || *end || !(f > 0.0 && f <= 1e3)) {
+            fprintf(stderr, "flaptrim validate: --c-eta-scale needs a number in (0, 1000], not '%s'\n",
+                    ceta_s);
+            return EXIT_BAD_INPUT;
+        }
+        o.c_eta_scale = f;
     }
     long every = 0, stop_after = 0;
     if ((every_s && parse_count(every_s, &every) != 0) ||

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "flaptrim/validate.h"
+#include "validate/internal.h"
 
 const char *ft_validate_level_name(ft_validate_level level)
 {
@@ -23,6 +24,16 @@ void ft_validate_options_default(ft_validate_options *o)
     memset(o, 0, sizeof *o);
     o->level = FT_VALIDATE_QUICK;
     o->threads = 1;
+    o->c_eta_scale = 1.0;
+}
+
+ft_status ft_val_options_check(const ft_validate_options *o, ft_error *err)
+{
+    if (!(o->c_eta_scale > 0.0 && o->c_eta_scale <= 1e3))
+        return ft_error_set(err, FT_EINVAL,
+                            "validate: the C_eta scale must be a number in (0, 1000] (got %g)",
+                            o->c_eta_scale);
+    return FT_OK;
 }
 
 /* RELATIVE: e = c/r − 1, pass |e| <= tol; ABSOLUTE: e = c − r, pass

@@ -158,7 +158,7 @@ ft_status ft_val_flap_run(ft_val_case *vc, const ft_val_flap_setup *su, ft_valid
         so.sponge_thickness[a] = 0.3;
     }
     so.nu = fl.air.kinematic_viscosity / (R * R * f);
-    so.c_eta = 0.25 * dx / ut;
+    so.c_eta = vc->opt->c_eta_scale * 0.25 * dx / ut;
     so.c_sponge = 0.05;
     so.cfl = su->cfl > 0.0 ? su->cfl : 0.2;
     so.dt_max = 0.01;

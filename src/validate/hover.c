@@ -36,6 +36,9 @@ ft_status ft_validate_hover(const ft_validate_options *o, ft_validate_hover_resu
     hover_plan p;
     FT_VAL_PLAN_OF(hover_plans, o->level, &p);
     memset(r, 0, sizeof *r);
+    ft_status ost = ft_val_options_check(o, err);
+    if (ost != FT_OK)
+        return ost;
     r->n_alpha = p.n_alpha;
     r->n_freq = p.n_freq;
     r->grid_sweep = p.grid;
@@ -150,6 +153,9 @@ ft_status ft_validate_convergence(const ft_validate_options *o, ft_validate_conv
     conv_plan p;
     FT_VAL_PLAN_OF(conv_plans, o->level, &p);
     memset(r, 0, sizeof *r);
+    ft_status ost = ft_val_options_check(o, err);
+    if (ost != FT_OK)
+        return ost;
     r->alpha_deg = 45.0;
     r->freq_hz = 200.0;
     r->grid_time = p.grid_time;

@@ -129,6 +129,9 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
     insect_plan p;
     FT_VAL_PLAN_OF(plans, o->level, &p);
     memset(r, 0, sizeof *r);
+    ft_status ost = ft_val_options_check(o, err);
+    if (ost != FT_OK)
+        return ost;
     ft_case c;
     ft_status st = FT_OK;
     if (o->insect_case && o->insect_case[0])
@@ -169,6 +172,7 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
 
     ft_cfd_options co = c.cfd;
     co.n[0] = co.n[1] = co.n[2] = p.n;
+    co.c_eta *= o->c_eta_scale;
     /* the 3.5 R cube the dissertation-like runs and the bands above were
      * measured in (the automatic box is 4.4 x 5.4 x 3.3 R and lowers the
      * lift by ~10 %: docs/validation.md, "Box independence") */

@@ -53,6 +53,9 @@ enum { FT_VAL_LEVELS = FT_VALIDATE_FULL + 1 };
             *(plan) = (table)[(level)];                                                            \
     } while (0)
 
+/* FT_EINVAL when the options cannot be run (c_eta_scale not > 0). */
+ft_status ft_val_options_check(const ft_validate_options *o, ft_error *err);
+
 /* Penalization constant of every case (docs/validation.md): the
  * penalization layer √(ν C_η) a fixed fraction K of the cell where the
  * flow is viscous enough, and C_η U/Δx = K where it is not, K = 0.2:

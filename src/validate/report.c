@@ -3,6 +3,7 @@
  * and is described in report.md; report.md and results.json are written
  * with the plots through one output set. */
 #include "flaptrim/validate_report.h"
+#include "validate/internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -277,6 +278,9 @@ ft_status ft_validate_report_create(const ft_validate_options *o, ft_validate_re
                                     ft_error *err)
 {
     *out = NULL;
+    ft_status st = ft_val_options_check(o, err);
+    if (st != FT_OK)
+        return st;
     ft_validate_report *r = calloc(1, sizeof *r);
     if (r) {
         r->o = *o;
@@ -348,6 +352,13 @@ static ft_status write_report(const ft_validate_report *r, const ft_vr_plots *pl
             for (int i = 0; i < c->n; i++)
                 passed += c->c[i].pass;
         }
+    /* a sensitivity run says so: its numbers are not the documented rules' */
+    char scale_note[160] = "";
+    if (r->o.c_eta_scale != 1.0)
+        snprintf(scale_note, sizeof scale_note,
+                 " Sensitivity run: every case's C_η × %g (the references and tolerances "
+                 "are those of the documented C_η).",
+                 r->o.c_eta_scale);
     time_t now = time(NULL);
     struct tm utc;
     char when[64];
@@ -355,12 +366,12 @@ static ft_status write_report(const ft_validate_report *r, const ft_vr_plots *pl
     st = ft_atomic_printf(f, err,
                           "# flaptrim validation report\n\n"
                           "Level: **%s**. Generated %s by `%s` (flaptrim %s, %d solver "
-                          "thread%s).\n"
+                          "thread%s).%s\n"
                           "Result: **%d of %d checks passed**%s. What each case checks, where "
                           "the references come from and why the tolerances are what they are: "
                           "docs/validation.md.\n\n",
                           ft_validate_level_name(r->o.level), when, command, version, r->o.threads,
-                          r->o.threads == 1 ? "" : "s", passed, total,
+                          r->o.threads == 1 ? "" : "s", scale_note, passed, total,
                           passed == total ? "" : " (exit status 3)");
     for (int k = 0; st == FT_OK && k < FT_VALIDATE_NCASES; k++) {
         if (!r->run[k])

@@ -56,9 +56,9 @@ static const double tol_extrap = 0.03;
 
 static double run_time(double re) { return 4.0 + 0.04 * re; }
 
-static double run_work(int n, double box, double re)
+static double run_work(int n, double box, double re, double c_eta_scale)
 {
-    double dx = box / n, ce = ft_val_c_eta(dx, 1.0 / re, 1.0);
+    double dx = box / n, ce = c_eta_scale * ft_val_c_eta(dx, 1.0 / re, 1.0);
     double dt = fmin(fmin(0.2 * dx / 1.2, 0.9 * ce), 0.05);
     return (double)n * n * n * run_time(re) / dt;
 }
@@ -86,7 +86,7 @@ static ft_status run_one(ft_val_case *vc, const ft_validate_options *o, int n, d
         so.sponge_thickness[a] = 0.5;
     }
     so.nu = 1.0 / re;
-    so.c_eta = ft_val_c_eta(dx, so.nu, 1.0);
+    so.c_eta = o->c_eta_scale * ft_val_c_eta(dx, so.nu, 1.0);
     so.c_sponge = 0.1;
     so.cfl = 0.2;
     so.dt_max = 0.05;
@@ -190,6 +190,9 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
     sphere_plan p;
     FT_VAL_PLAN_OF(plans, o->level, &p);
     memset(r, 0, sizeof *r);
+    ft_status ost = ft_val_options_check(o, err);
+    if (ost != FT_OK)
+        return ost;
     r->n_re = p.n_re;
     r->n_grids = p.n_grids;
     r->box_D = p.box_D;
@@ -198,7 +201,7 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
     double total = 0.0;
     for (int i = 0; i < p.n_re; i++)
         for (int g = 0; g < p.n_grids; g++)
-            total += run_work(p.grid[g], p.box_D, p.re[i]);
+            total += run_work(p.grid[g], p.box_D, p.re[i], o->c_eta_scale);
     ft_val_case vc;
     ft_val_case_begin(&vc, o, "sphere", p.n_re * p.n_grids, total);
     ft_status st = FT_OK;
@@ -208,7 +211,7 @@ ft_status ft_validate_sphere(const ft_validate_options *o, ft_validate_sphere_re
         r->wake_ref[i] = ft_sphere_wake_length_ref(p.re[i]);
         for (int g = 0; g < p.n_grids && st == FT_OK; g++) {
             int n = p.grid[g];
-            ft_val_case_run(&vc, i * p.n_grids + g, run_work(n, p.box_D, p.re[i]), "Re %g, %d^3",
+            ft_val_case_run(&vc, i * p.n_grids + g, run_work(n, p.box_D, p.re[i], o->c_eta_scale), "Re %g, %d^3",
                             p.re[i], n);
             sphere_run sr = {0};
             if (g == p.n_grids - 1) {

@@ -47,6 +47,9 @@ ft_status ft_validate_impulsive_wing(const ft_validate_options *o, ft_validate_w
     wing_plan p;
     FT_VAL_PLAN_OF(plans, o->level, &p);
     memset(r, 0, sizeof *r);
+    ft_status ost = ft_val_options_check(o, err);
+    if (ost != FT_OK)
+        return ost;
     ft_case cs;
     ft_case_default(&cs);
     ft_wing_spec ws = cs.vehicle.wing;
@@ -78,7 +81,8 @@ ft_status ft_validate_impulsive_wing(const ft_validate_options *o, ft_validate_w
     so.mean_flow[0] = -1.0;
     so.impose_mean_flow = 1;
     so.nu = cbar / re;
-    so.c_eta = ft_val_c_eta(dx, so.nu, 1.0);
+    so.c_eta = o->c_eta_scale * ft_val_c_eta(dx, so.nu, 1.0);
+    r->c_eta = so.c_eta;
     so.c_sponge = 0.1;
     so.cfl = 0.2;
     so.dt_max = 0.02;

@@ -4,7 +4,9 @@
  * the run never stopped (the solver restart is exact at a fixed thread
  * count, docs/theory.md §9); a stopped run's history.csv is a whole CSV of
  * the samples so far; a finished run resumed is read back without a step;
- * without run_dir a stop is FT_EINTERRUPT and says it cannot resume. */
+ * without run_dir a stop is FT_EINTERRUPT and says it cannot resume; a
+ * C_eta scale multiplies the case's C_eta exactly, is part of what a
+ * resume must match, and is refused when not > 0. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -167,11 +169,50 @@ static void test_no_run_dir(void **state)
     assert_same(&whole, &got);
 }
 
+static void test_c_eta_scale(void **state)
+{
+    (void)state;
+    char dir[1024];
+    scratch(dir, sizeof dir, "scale");
+    ft_validate_options o;
+    ft_validate_options_default(&o);
+    o.level = FT_VALIDATE_SMOKE;
+    o.run_dir = dir;
+    o.stop_after_steps = 20;
+    ft_error err;
+    ft_error_clear(&err);
+    assert_int_equal(ft_validate_impulsive_wing(&o, &got, &err), FT_EINTERRUPT);
+    /* the checkpoint of the default C_eta is not resumed with another */
+    o.stop_after_steps = 0;
+    o.resume = 1;
+    o.c_eta_scale = 0.5;
+    ft_error_clear(&err);
+    ft_status st = ft_validate_impulsive_wing(&o, &got, &err);
+    assert_int_not_equal(st, FT_OK);
+    assert_true(err.message[0] != '\0');
+    /* a fresh run at half the C_eta: the constant halves exactly (the
+     * product with 0.5 is exact), every step still finite */
+    o.run_dir = NULL;
+    o.resume = 0;
+    ft_error_clear(&err);
+    assert_int_equal(ft_validate_impulsive_wing(&o, &got, &err), FT_OK);
+    assert_true(got.c_eta == 0.5 * whole.c_eta);
+    assert_true(got.n == whole.n && isfinite(got.cl_late) && isfinite(got.cd_late));
+    for (int i = 0; i < 4; i++) {
+        static const double bad[] = {0.0, -1.0, NAN, 2e3};
+        o.c_eta_scale = bad[i];
+        ft_error_clear(&err);
+        assert_int_equal(ft_validate_impulsive_wing(&o, &got, &err), FT_EINVAL);
+        assert_non_null(strstr(err.message, "C_eta scale"));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stop_and_resume),
         cmocka_unit_test(test_no_run_dir),
+        cmocka_unit_test(test_c_eta_scale),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
