@@ -25,7 +25,7 @@ set(FT_CFD_PRECISION cfd/fft_fftw.c cfd/fft_mirror.c cfd/solver.c cfd/rhs.c cfd/
   cfd/mask_wing.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c)
 set(FT_CFD ${FT_CFD_PRECISION} cfd/precision.c cfd/grid.c cfd/sponge.c
-  cfd/cfd_model.c cfd/cfd_options.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
+  cfd/cfd_model.c cfd/cfd_options.c cfd/symmetry.c cfd/domain.c cfd/leak.c cfd/richardson.c cfd/levels.c)
 # results: the files and JSON documents of the commands (loads histories,
 # summaries, trim/sweep/stability/optimize JSON, sweep tables and plots), above
 # case/ and the studies whose results they write; io/ below knows none of them

@@ -80,6 +80,19 @@ ft_status ft_cfd_domain_resolve(const ft_cfd_options *o, const ft_vehicle *v,
 void ft_cfd_domain_describe(const ft_cfd_options *o, const ft_cfd_clearance *c,
                             double mean_chord_R, char *buf, size_t size);
 
+/* The penalized plate's leak (docs/theory.md §9): where a plate of
+ * thickness t carries a pressure jump ΔC_p ½ρU², the penalization lets the
+ * fluid through at
+ *   w/U ≈ C_η U ΔC_p / (2 t),
+ * estimated here with U the largest speed over the cycle of the wing's
+ * point at the radius of gyration r̂₂ R plus the flight speed, and
+ * ΔC_p = 2 (the normal-force coefficient √(C_L² + C_D²) of a wing at α
+ * 35–50° in the translational fit of Dickinson et al. 1999: 2.0–2.5).
+ * o resolved (grid and plate known; o->thickness 0: mask_thickness Δx).
+ * Returns w/U; *c_eta_1pc (may be NULL) gets the C_η [1/f] of a 1 % leak. */
+double ft_cfd_leak_estimate(const ft_cfd_options *o, const ft_vehicle *v, const ft_kinematics *k,
+                            double flight_speed, double *c_eta_1pc);
+
 /* Smallest m >= n with prime factors in {2, 3, 5, 7} that is a multiple of
  * `multiple` (>= 1). */
 int ft_cfd_fft_size(int n, int multiple);

@@ -69,6 +69,11 @@ ft_status ft_cfd_levels_options_check(const ft_cfd_levels_options *o, ft_error *
  * `multiple` of ft_cfd_domain_resolve. */
 int ft_cfd_levels_grid_multiple(const ft_cfd_levels_options *o);
 
+/* The C_eta of the level of spacing dx from the coarsest level's c_eta at
+ * dx0, by o->eta_rule: k_eta c_eta (dx/dx0)², linear c_eta dx/dx0, fixed
+ * c_eta. */
+double ft_cfd_level_c_eta(const ft_cfd_levels_options *o, double c_eta, double dx0, double dx);
+
 /* `cfd` are the coarsest level's options: its grid and box rule, C_eta,
  * checkpoint path (PATH.L<l> per level), progress, fields (finest level
  * only). Both are copied. */

@@ -69,8 +69,8 @@ void ft_level_quantities(const ft_cycle_loads *L, double q[FT_LEVEL_Q_COUNT])
     q[7] = m.lift;
 }
 
-/* C_eta of level l from the coarsest one's (header comment). */
-static double level_c_eta(const ft_cfd_levels_options *o, double c_eta, double dx0, double dx)
+/* C_eta of a level from the coarsest one's (header comment). */
+double ft_cfd_level_c_eta(const ft_cfd_levels_options *o, double c_eta, double dx0, double dx)
 {
     double s = dx / dx0;
     switch (o->eta_rule) {
@@ -123,7 +123,7 @@ static ft_status level_options(const levels_state *q, const ft_cfd_options *r0, 
     }
     double dx0 = fmax(r0->box[0] / r0->n[0], fmax(r0->box[1] / r0->n[1], r0->box[2] / r0->n[2]));
     double dx = dx0 / f;
-    o->c_eta = level_c_eta(&q->opt, q->cfd.c_eta, dx0, dx);
+    o->c_eta = ft_cfd_level_c_eta(&q->opt, q->cfd.c_eta, dx0, dx);
     /* the plate (thickness 0: 1 dx thick, dx/2 edges) refines with the
      * level by itself; each level has its own checkpoint, fields the
      * finest only */

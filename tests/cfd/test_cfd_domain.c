@@ -1,6 +1,6 @@
 /* The box from the geometry (flaptrim/cfd_domain.h): swept bounds against
  * their closed form, the box rule, the refusal of a sponge that reaches
- * the wings. */
+ * the wings; the plate's leak estimate against its closed form. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -148,6 +148,40 @@ static void test_resolve_refuses(void **state)
     assert_non_null(strstr(err.message, "cfd.box_x"));
 }
 
+/* With β = 0 and no deviation the span turns only about the stroke-plane
+ * normal (the pitch rate is along the span), so |ω × ê| = |φ̇|, whose
+ * largest value under the standard law is 2π f φ_max at phase 1/4, one of
+ * the 256 samples: the closed form w/U = C_η U/t with
+ * U = 2π φ_max r̂₂ + V/(R f) [R f], t = mask_thickness Δx, to round-off
+ * (1e-12). */
+static void test_leak_closed_form(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(fixture_baseline(&fx), 0);
+    ft_kinematics k = fx.c.kinematics;
+    for (int w = 0; w < FT_NWINGS; w++)
+        k.wing[w].beta = 0.0;
+    ft_cfd_options o = fx.c.cfd;
+    for (int a = 0; a < 3; a++) {
+        o.box[a] = 4.0;
+        o.n[a] = 80;
+    }
+    o.c_eta = 0.002;
+    o.thickness = 0.0;
+    o.mask_thickness = 1.0;
+    const double R = fx.vehicle.wing.spec.length, f = k.frequency, dx = 4.0 / 80;
+    const double u0 = 2.0 * M_PI * k.wing[0].phi_max * fx.vehicle.wing.r2_hat;
+    double ce1 = 0.0, w = ft_cfd_leak_estimate(&o, &fx.vehicle, &k, 0.0, &ce1);
+    assert_true(fabs(w / (0.002 * u0 / dx) - 1.0) < 1e-12);
+    assert_true(fabs(ce1 / (0.01 * dx / u0) - 1.0) < 1e-12);
+    /* the flight speed adds; a given thickness replaces the grid's */
+    const double u1 = u0 + 1.0 / (R * f);
+    o.thickness = 0.03;
+    w = ft_cfd_leak_estimate(&o, &fx.vehicle, &k, 1.0, NULL);
+    assert_true(fabs(w / (0.002 * u1 / 0.03) - 1.0) < 1e-12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -155,6 +189,7 @@ int main(void)
         cmocka_unit_test(test_fft_size),
         cmocka_unit_test(test_plan_rule),
         cmocka_unit_test(test_resolve_refuses),
+        cmocka_unit_test(test_leak_closed_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
