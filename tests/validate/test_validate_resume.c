@@ -6,7 +6,8 @@
  * the samples so far; a finished run resumed is read back without a step;
  * without run_dir a stop is FT_EINTERRUPT and says it cannot resume; a
  * C_eta scale multiplies the case's C_eta exactly, is part of what a
- * resume must match, and is refused when not > 0. */
+ * resume must match, is refused when not > 0, and at a quarter of the
+ * rule's C_eta the wing shows its LEV lift peak. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -190,14 +191,27 @@ static void test_c_eta_scale(void **state)
     ft_status st = ft_validate_impulsive_wing(&o, &got, &err);
     assert_int_not_equal(st, FT_OK);
     assert_true(err.message[0] != '\0');
-    /* a fresh run at half the C_eta: the constant halves exactly (the
-     * product with 0.5 is exact), every step still finite */
+    /* a fresh run at a quarter of the C_eta: the constant is exactly a
+     * quarter (a power of 2), and with the plate's leak at ~3 % instead of
+     * ~11 % (docs/validation.md, case 2, "The leak hypothesis") the lift
+     * has its LEV maximum: after the trough that follows the impulsive
+     * start it rises to a peak inside t U/c = 2 +- 1 (the band of the full
+     * level's check: Taira & Colonius 2009 1.7, the dissertation 2) that
+     * stands at least 5 % above the trough (measured 18 %: 1.098 at 1.66
+     * over 0.93). */
     o.run_dir = NULL;
     o.resume = 0;
+    o.c_eta_scale = 0.25;
     ft_error_clear(&err);
     assert_int_equal(ft_validate_impulsive_wing(&o, &got, &err), FT_OK);
-    assert_true(got.c_eta == 0.5 * whole.c_eta);
+    assert_true(got.c_eta == 0.25 * whole.c_eta);
     assert_true(got.n == whole.n && isfinite(got.cl_late) && isfinite(got.cd_late));
+    assert_true(got.peak_tc >= 1.0 && got.peak_tc <= 3.0);
+    double trough = HUGE_VAL;
+    for (int i = 0; i < got.n && got.tc[i] <= got.peak_tc; i++)
+        if (got.tc[i] >= 0.5 && got.cl[i] < trough)
+            trough = got.cl[i];
+    assert_true(got.peak_cl >= 1.05 * trough);
     for (int i = 0; i < 4; i++) {
         static const double bad[] = {0.0, -1.0, NAN, 2e3};
         o.c_eta_scale = bad[i];
