@@ -93,6 +93,11 @@ void ft_cfd_domain_describe(const ft_cfd_options *o, const ft_cfd_clearance *c,
 double ft_cfd_leak_estimate(const ft_cfd_options *o, const ft_vehicle *v, const ft_kinematics *k,
                             double flight_speed, double *c_eta_1pc);
 
+/* With o->leak > 0, o->c_eta = the C_η at which the estimate above is
+ * o->leak (at most 1 period); o resolved. Otherwise nothing. */
+void ft_cfd_apply_leak(ft_cfd_options *o, const ft_vehicle *v, const ft_kinematics *k,
+                       double flight_speed);
+
 /* Smallest m >= n with prime factors in {2, 3, 5, 7} that is a multiple of
  * `multiple` (>= 1). */
 int ft_cfd_fft_size(int n, int multiple);

@@ -87,6 +87,9 @@ typedef struct {
     double points_per_chord; /* c̄/Δx of an automatic grid (default 6.5)       */
     double clearance;      /* swept volume to sponge [R] (default 1.5)          */
     double c_eta;          /* penalization constant [1/f] (default 2e-3)        */
+    double leak;           /* > 0: C_eta from the plate's leak at each grid
+                              (ft_cfd_apply_leak, flaptrim/cfd_domain.h),
+                              overriding c_eta; 0 (default): c_eta as given */
     double cfl;            /* (default 0.2)                                     */
     ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
     ft_ns_precision precision; /* fields and FFTs (ft_ns_options.precision;

@@ -687,6 +687,7 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
                                          &clear, err);
     if (st != FT_OK)
         return st;
+    ft_cfd_apply_leak(&q->opt, in->vehicle, in->kinematics, in->flight->speed);
     q->run.min_clearance = clear.min_gap;
     memcpy(q->run.clearance, clear.gap, sizeof clear.gap);
     memcpy(q->run.image_gap, clear.image, sizeof clear.image);

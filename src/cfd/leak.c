@@ -34,3 +34,13 @@ double ft_cfd_leak_estimate(const ft_cfd_options *o, const ft_vehicle *v, const 
         *c_eta_1pc = u > 0.0 ? 0.01 * t / u : HUGE_VAL;
     return o->c_eta * u / t;
 }
+
+void ft_cfd_apply_leak(ft_cfd_options *o, const ft_vehicle *v, const ft_kinematics *k,
+                       double flight_speed)
+{
+    if (!(o->leak > 0.0))
+        return;
+    double ce1 = 0.0;
+    ft_cfd_leak_estimate(o, v, k, flight_speed, &ce1);
+    o->c_eta = fmin(1.0, ce1 * o->leak / 0.01);
+}

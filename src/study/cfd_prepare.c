@@ -62,6 +62,7 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
                      "xyz"[cl.min_axis], o->clearance);
     /* the plate's leak (theory.md §9): on the coarsest grid and, with
      * levels, the finest, whose C_eta follows the rule */
+    ft_cfd_apply_leak(&r, v, k, c->flight.speed);
     double ce1 = 0.0, leak = ft_cfd_leak_estimate(&r, v, k, c->flight.speed, &ce1);
     double dx0 = 0.0;
     for (int a = 0; a < 3; a++)
@@ -72,18 +73,20 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
         for (int a = 0; a < 3; a++)
             rf.n[a] = so.n[a];
         rf.c_eta = ft_cfd_level_c_eta(lv, r.c_eta, dx0, dx0 / fine);
+        rf.leak = 0.0; /* the rule's C_eta from the coarsest level's */
         snprintf(fine_note, sizeof fine_note, "; the finest level (C_eta %.3g T) %.2g %%", rf.c_eta,
                  100.0 * ft_cfd_leak_estimate(&rf, v, k, c->flight.speed, NULL));
     }
     ft_study_say(h, FT_STUDY_PROGRESS,
                  "cfd: the penalized plate leaks about %.2g %% of the wing speed at r2 (C_eta %.3g "
-                 "T, plate %.3g R; w/U ~ C_eta U dC_p/2t, docs/theory.md 9)%s",
-                 100.0 * leak, r.c_eta, r.thickness > 0.0 ? r.thickness : r.mask_thickness * dx0, fine_note);
+                 "T%s, plate %.3g R; w/U ~ C_eta U dC_p/2t, docs/theory.md 9)%s",
+                 100.0 * leak, r.c_eta, r.leak > 0.0 ? " from cfd.leak" : "", r.thickness > 0.0 ? r.thickness : r.mask_thickness * dx0, fine_note);
     if (leak > 0.02)
         ft_study_say(h, FT_STUDY_PROGRESS,
                      "cfd: warning: a leak above 2 %% lowers the lift by several %% "
-                     "(docs/validation.md, \"Wing mask variants\"); cfd.c_eta = %.2g T keeps it "
-                     "at 1 %% (with scheme = ab2_split or rk3_split for a step not bound by C_eta)",
+                     "(docs/validation.md, \"Wing mask variants\"); cfd.leak = 0.01 (here C_eta "
+                     "%.2g T) keeps it at 1 %% (with scheme = ab2_split or rk3_split for a step "
+                     "not bound by C_eta)",
                      ce1);
     if (ram > 0.0 && (double)bytes > 0.8 * ram)
         /* the grid keys, by where they were set */

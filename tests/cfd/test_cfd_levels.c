@@ -18,6 +18,7 @@
 
 #include "cfd/levels_impl.h"
 #include "fixtures.h"
+#include "flaptrim/cfd_domain.h"
 #include "flaptrim/qs.h"
 
 typedef struct {
@@ -25,6 +26,7 @@ typedef struct {
     int oscillate;      /* alternate the sign of A by level            */
     int made;           /* levels made so far                          */
     double dx0, c_eta0; /* the coarsest level's                        */
+    double leak;        /* cfd.leak of the run (0: c_eta as given)     */
     int n[FT_CFD_LEVELS_MAX + 1][3];
     double c_eta[FT_CFD_LEVELS_MAX + 1];
     char checkpoint[FT_CFD_LEVELS_MAX + 1][FT_CFD_PATH_MAX];
@@ -124,6 +126,7 @@ static void run_levels(manufactured *mf, int levels, double ratio, ft_eta_rule r
     snprintf(o.checkpoint_path, sizeof o.checkpoint_path, "/tmp/levels_ck.h5");
     snprintf(o.fields_dir, sizeof o.fields_dir, "/tmp/levels_fields");
     o.n_field_phases = 4;
+    o.leak = mf->leak;
     ft_cfd_levels_options lo;
     ft_cfd_levels_options_default(&lo);
     lo.levels = levels;
@@ -309,12 +312,42 @@ static void test_two_levels_paths(void **state)
     run_free(&rs);
 }
 
+/* cfd.leak: the coarsest level's C_η is the one whose leak estimate is
+ * cfd.leak (flaptrim/cfd_domain.h), the finer ones follow the rule from
+ * it, to round-off; the reported C_η are those the levels ran with. */
+static void test_leak_sets_c_eta(void **state)
+{
+    (void)state;
+    const ft_eta_rule rules[2] = {FT_ETA_K_ETA, FT_ETA_FIXED};
+    const double k[2] = {2.0, 0.0};
+    for (int r = 0; r < 2; r++) {
+        manufactured mf = {.p = 1.0, .A = 0.2, .leak = 0.01};
+        run_state rs;
+        run_levels(&mf, 2, 1.5, rules[r], &rs);
+        ft_cfd_options o;
+        ft_cfd_options_default(&o);
+        memcpy(o.box, rs.res->box, sizeof o.box);
+        memcpy(o.n, rs.res->n[0], sizeof o.n);
+        o.c_eta = mf.c_eta[0];
+        const ft_case *c = &rs.fx.c;
+        double w = ft_cfd_leak_estimate(&o, &rs.fx.vehicle, &c->kinematics, c->flight.speed, NULL);
+        assert_true(rel_diff(w, 0.01, 0.0) < 1e-12);
+        assert_true(mf.c_eta[0] < 0.002); /* not the default c_eta */
+        double want = mf.c_eta[0] * pow(rs.res->dx[1] / rs.res->dx[0], k[r]);
+        assert_true(rel_diff(mf.c_eta[1], want, 0.0) < 1e-12);
+        for (int l = 0; l < 2; l++)
+            assert_true(rs.res->c_eta[l] == mf.c_eta[l]);
+        run_free(&rs);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_first_order_three_levels),
         cmocka_unit_test(test_higher_order_term_covered),
         cmocka_unit_test(test_penalization_rules),
+        cmocka_unit_test(test_leak_sets_c_eta),
         cmocka_unit_test(test_oscillating_falls_back),
         cmocka_unit_test(test_two_levels_paths),
     };
