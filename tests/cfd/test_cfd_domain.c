@@ -14,6 +14,16 @@
 #include "fixtures.h"
 #include "flaptrim/cfd_domain.h"
 
+/* The baseline with its stroke plane horizontal (beta = 0, both wings). */
+static ft_kinematics flat_stroke(fixture *fx)
+{
+    assert_int_equal(fixture_baseline(fx), 0);
+    ft_kinematics k = fx->c.kinematics;
+    for (int w = 0; w < FT_NWINGS; w++)
+        k.wing[w].beta = 0.0;
+    return k;
+}
+
 /* Hover baseline with beta = 0, no stroke deviation: the stroke plane is
  * the body x-y plane, and at phi = 0 (passed twice a cycle, since
  * phi_max > |phi_off|) the span is along y, so the outermost point is the
@@ -27,10 +37,7 @@ static void test_swept_bounds_closed_form(void **state)
 {
     (void)state;
     fixture fx;
-    assert_int_equal(fixture_baseline(&fx), 0);
-    ft_kinematics k = fx.c.kinematics;
-    for (int w = 0; w < FT_NWINGS; w++)
-        k.wing[w].beta = 0.0;
+    ft_kinematics k = flat_stroke(&fx);
     double lo[3], hi[3], pad = 0.01, R = fx.vehicle.wing.spec.length;
     ft_error err;
     assert_int_equal(ft_cfd_swept_bounds(&fx.vehicle, &k, 0, pad, lo, hi, &err), FT_OK);
@@ -158,10 +165,7 @@ static void test_leak_closed_form(void **state)
 {
     (void)state;
     fixture fx;
-    assert_int_equal(fixture_baseline(&fx), 0);
-    ft_kinematics k = fx.c.kinematics;
-    for (int w = 0; w < FT_NWINGS; w++)
-        k.wing[w].beta = 0.0;
+    ft_kinematics k = flat_stroke(&fx);
     ft_cfd_options o = fx.c.cfd;
     for (int a = 0; a < 3; a++) {
         o.box[a] = 4.0;
