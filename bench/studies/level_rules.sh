@@ -3,15 +3,17 @@
 # hover at its QS trim on three levels (c/dx = PPC, 1.5 PPC, 2.25 PPC, one
 # automatic box), C_eta refined by each rule (fixed, k_eta, linear); the
 # observed order, the extrapolated lift and power and their error bars.
-# usage: bench/studies/level_rules.sh BUILD_DIR OUT_DIR [PPC] [THREADS] [SCHEME]
+# LEAK > 0 sets the coarsest level's C_eta from the plate's leak (cfd.leak,
+# docs/theory.md 9) instead of cfd.c_eta; a stiff C_eta wants SCHEME rk3_split.
+# usage: bench/studies/level_rules.sh BUILD_DIR OUT_DIR [PPC] [THREADS] [SCHEME] [LEAK]
 set -euo pipefail
-ft=$1/flaptrim out=$2 ppc=${3:-3} threads=${4:-1} scheme=${5:-ab2}
+ft=$1/flaptrim out=$2 ppc=${3:-3} threads=${4:-1} scheme=${5:-ab2} leak=${6:-0}
 ex=$(dirname "$0")/../../examples/drosophila.ini
 mkdir -p "$out"
 "$ft" trim "$ex" -o "$out/trim" -q >/dev/null
 for rule in k_eta fixed linear; do
     "$ft" cfd "$ex" --kinematics "$out/trim/trim.json" --levels 3 --set cfd.eta_rule=$rule \
-        --set cfd.points_per_chord=$ppc --set cfd.scheme=$scheme --set cfd.min_cycles=3 \
+        --set cfd.points_per_chord=$ppc --set cfd.scheme=$scheme --set cfd.leak=$leak --set cfd.min_cycles=3 \
         --set cfd.max_cycles=4 --set cfd.threads=$threads --set cfd.warm_start=false \
         --set output.plots=no -o "$out/$rule" 2>"$out/$rule.log" >/dev/null
 done
