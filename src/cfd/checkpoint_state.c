@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd/backend.h"
 #include "cfd/checkpoint_state.h"
 #include "cfd/fft.h"
 #include "cfd/grid.h"
@@ -140,15 +141,17 @@ static ft_status put_fourier(ft_ns_solver *s, ft_ckpt_writer *w, const char *nam
     fourier_dims(s, dims);
     const size_t plane_doubles = 2 * dims[1] * dims[2];
     ft_status st = w ? ft_ckpt_array_begin(w, name, 3, dims, true, err) : FT_OK;
+    ft_real *h = s->be->map(s, f, FT_NS_MAP_READ);
     st = ft_fft_agree(s->fft, st, err);
     for (size_t kz = 0; st == FT_OK && kz < dims[0]; kz++) {
         memset(plane, 0, plane_doubles * sizeof(double));
-        plane_rows(s, f, (int)kz, plane, 1);
+        plane_rows(s, h, (int)kz, plane, 1);
         ft_fft_sum(s->fft, plane, (int)plane_doubles);
         if (w)
             st = ft_ckpt_array_slab(w, kz, 1, plane, err);
         st = ft_fft_agree(s->fft, st, err);
     }
+    s->be->unmap(s, f, FT_NS_MAP_READ);
     return st;
 }
 
@@ -160,6 +163,7 @@ static ft_status get_fourier(ft_ns_solver *s, const ft_ckpt_reader *r, const cha
     fourier_dims(s, dims);
     const size_t plane_doubles = 2 * dims[1] * dims[2];
     ft_status st = FT_OK;
+    ft_real *h = s->be->map(s, f, FT_NS_MAP_RW); /* RW: a failed read keeps the rest */
     for (size_t kz = 0; st == FT_OK && kz < dims[0]; kz++) {
         memset(plane, 0, plane_doubles * sizeof(double));
         if (r)
@@ -167,8 +171,9 @@ static ft_status get_fourier(ft_ns_solver *s, const ft_ckpt_reader *r, const cha
         if ((st = ft_fft_agree(s->fft, st, err)) != FT_OK)
             break;
         ft_fft_sum(s->fft, plane, (int)plane_doubles); /* from rank 0 to all */
-        plane_rows(s, f, (int)kz, plane, 0);
+        plane_rows(s, h, (int)kz, plane, 0);
     }
+    s->be->unmap(s, f, FT_NS_MAP_RW);
     return st;
 }
 

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cfd/backend.h"
 #include "cfd/fft.h"
 #include "cfd/fields_output.h"
 #include "cfd/omp.h"
@@ -24,9 +25,12 @@
 
 /* ---- derived fields in solver units ------------------------------------- */
 
-/* Copy the unpadded local rows of physical field f into out. */
-static void copy_rows(const ft_fft_layout *L, const ft_real *f, double *out)
+/* Copy the unpadded local rows of physical field `field` into out, on
+ * the host. */
+static void copy_rows(const ft_ns_solver *s, ft_real *field, double *out)
 {
+    const ft_fft_layout *L = s->layout;
+    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {
             const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
@@ -34,40 +38,13 @@ static void copy_rows(const ft_fft_layout *L, const ft_real *f, double *out)
             for (int i = 0; i < L->n[0]; i++)
                 dst[i] = src[i];
         }
-}
-
-/* out ← Π̂ = −i kd·N̂ / |kd|² from work2 = FFT(N) (unnormalised, not yet
- * truncated): N̂ = D work2 / N; zero at k = 0 and on the discarded modes
- * (cfd/fields_output.h). */
-void ft_ns_pressure_hat(const ft_ns_solver *s, ft_real *out)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_ns_grid *g = &s->grid;
-    ft_real *const *nl = s->work2;
-    const double norm = s->inv_points;
-    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
-        for (int i = 0; i < L->nkx; i++) {
-            size_t m = 2 * (row + i);
-            const double k[3] = {g->kd[0][i], g->kd[1][jy], g->kd[2][kz]};
-            const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
-            const double keep = g->keep[0][i] * g->keep[1][jy] * g->keep[2][kz];
-            double a = 0.0, b = 0.0; /* k·N̂ = a + i b */
-            for (int c = 0; c < 3; c++) {
-                a += k[c] * nl[c][m];
-                b += k[c] * nl[c][m + 1];
-            }
-            /* −i (a + i b) / k2 = (b − i a) / k2 */
-            const double scale = (keep != 0.0 && k2 > 0.0) ? norm / k2 : 0.0;
-            out[m] = scale * b;
-            out[m + 1] = -scale * a;
-        }
-    }
+    s->be->unmap(s, field, FT_NS_MAP_READ);
 }
 
 /* out ← i kd_axis û_comp: the Fourier coefficients of ∂u_comp/∂x_axis. */
 static void gradient_hat(const ft_ns_solver *s, int comp, int axis, ft_real *out)
 {
-    ft_ns_derivative_hat(s, s->uhat[comp], axis, 1.0, out);
+    s->be->derivative_hat(s, s->uhat[comp], axis, 1.0, out);
 }
 
 /* Physical row (k, j) of a padded field. */
@@ -89,36 +66,43 @@ static void q_criterion(ft_ns_solver *s, double *q)
     gradient_hat(s, 1, 0, w2[1]);
     gradient_hat(s, 0, 2, w2[2]);
     for (int c = 0; c < 3; c++) {
-        ft_fft_backward(s->fft, w1[c]);
-        ft_fft_backward(s->fft, w2[c]);
+        s->be->backward(s, w1[c], FT_FFT_EVEN);
+        s->be->backward(s, w2[c], FT_FFT_EVEN);
     }
     const int nx = L->n[0], ny = L->n[1];
+    ft_real *h1[3], *h2[3]; /* the products on the host */
+    ft_ns_map3(s, w1, FT_NS_MAP_READ, h1);
+    ft_ns_map3(s, w2, FT_NS_MAP_READ, h2);
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < ny; j++) {
-            const ft_real *a00 = prow(L, w1[0], k, j), *a11 = prow(L, w1[1], k, j),
-                         *a22 = prow(L, w1[2], k, j), *a01 = prow(L, w2[0], k, j),
-                         *a10 = prow(L, w2[1], k, j);
+            const ft_real *a00 = prow(L, h1[0], k, j), *a11 = prow(L, h1[1], k, j),
+                         *a22 = prow(L, h1[2], k, j), *a01 = prow(L, h2[0], k, j),
+                         *a10 = prow(L, h2[1], k, j);
             double *out = q + ((size_t)k * ny + j) * nx;
             for (int i = 0; i < nx; i++)
                 out[i] = -0.5 * (a00[i] * a00[i] + a11[i] * a11[i] + a22[i] * a22[i]) -
                          a01[i] * a10[i];
         }
+    ft_ns_unmap3(s, w1, FT_NS_MAP_READ);
     /* batch 2: A20 A12 A21 (A02 still in work2[2]) */
     gradient_hat(s, 2, 0, w1[0]);
     gradient_hat(s, 1, 2, w1[1]);
     gradient_hat(s, 2, 1, w1[2]);
     for (int c = 0; c < 3; c++)
-        ft_fft_backward(s->fft, w1[c]);
+        s->be->backward(s, w1[c], FT_FFT_EVEN);
+    ft_ns_map3(s, w1, FT_NS_MAP_READ, h1);
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < ny; j++) {
-            const ft_real *a02 = prow(L, w2[2], k, j), *a20 = prow(L, w1[0], k, j),
-                         *a12 = prow(L, w1[1], k, j), *a21 = prow(L, w1[2], k, j);
+            const ft_real *a02 = prow(L, h2[2], k, j), *a20 = prow(L, h1[0], k, j),
+                         *a12 = prow(L, h1[1], k, j), *a21 = prow(L, h1[2], k, j);
             double *out = q + ((size_t)k * ny + j) * nx;
             for (int i = 0; i < nx; i++)
                 out[i] -= a02[i] * a20[i] + a12[i] * a21[i];
         }
+    ft_ns_unmap3(s, w1, FT_NS_MAP_READ);
+    ft_ns_unmap3(s, w2, FT_NS_MAP_READ);
 }
 
 /* mask ← Σ_p χ_p on this rank's points (the parts' arrays of the last
@@ -152,7 +136,6 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
     if (L->mirror)
         return ft_error_set(err, FT_EINVAL, "cfd: field output needs the full box, not the half "
                                             "box of mirror_y (symmetry = none)");
-    const size_t bytes = L->field_doubles * sizeof(ft_real);
     ft_status st = FT_OK;
     s->work_ready = 0;
     /* 1. Π (into out->pressure for now) and the masks, from one
@@ -162,9 +145,9 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
     if (out->pressure) {
         if ((st = ft_ns_rhs_transforms(s, s->t, s->uhat, 0, err)) != FT_OK)
             return st;
-        ft_ns_pressure_hat(s, s->work1[0]);
-        ft_fft_backward(s->fft, s->work1[0]);
-        copy_rows(L, s->work1[0], out->pressure);
+        s->be->pressure_hat(s, s->work1[0]);
+        s->be->backward(s, s->work1[0], FT_FFT_EVEN);
+        copy_rows(s, s->work1[0], out->pressure);
     } else if (out->mask) {
         st = ft_fft_agree(s->fft, ft_ns_parts_update(s, s->t, err), err);
         if (st != FT_OK)
@@ -179,31 +162,34 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
     if (need_u || need_w) {
         const double half_mean_u2 = need_u && out->pressure ? ft_ns_energy(s) : 0.0;
         for (int c = 0; c < 3; c++)
-            memcpy(s->work1[c], s->uhat[c], bytes);
+            s->be->field_copy(s, s->work1[c], s->uhat[c]);
         if (need_w)
-            ft_ns_curl_hat(s, s->uhat, s->work2, NULL);
+            s->be->curl_hat(s, s->uhat, s->work2, NULL);
         for (int c = 0; c < 3; c++) {
-            ft_fft_backward(s->fft, s->work1[c]);
+            s->be->backward(s, s->work1[c], FT_FFT_EVEN);
             if (out->u[c])
-                copy_rows(L, s->work1[c], out->u[c]);
+                copy_rows(s, s->work1[c], out->u[c]);
             if (need_w) {
-                ft_fft_backward(s->fft, s->work2[c]);
+                s->be->backward(s, s->work2[c], FT_FFT_EVEN);
                 if (out->vorticity[c])
-                    copy_rows(L, s->work2[c], out->vorticity[c]);
+                    copy_rows(s, s->work2[c], out->vorticity[c]);
             }
         }
         if (out->pressure) {
             const int nx = L->n[0], ny = L->n[1];
+            ft_real *h[3]; /* u on the host */
+            ft_ns_map3(s, s->work1, FT_NS_MAP_READ, h);
             FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
             for (int k = 0; k < L->nz_local; k++)
                 for (int j = 0; j < ny; j++) {
-                    const ft_real *u0 = prow(L, s->work1[0], k, j), *u1 = prow(L, s->work1[1], k, j),
-                                 *u2 = prow(L, s->work1[2], k, j);
+                    const ft_real *u0 = prow(L, h[0], k, j), *u1 = prow(L, h[1], k, j),
+                                 *u2 = prow(L, h[2], k, j);
                     double *p = out->pressure + ((size_t)k * ny + j) * nx;
                     for (int i = 0; i < nx; i++)
                         p[i] += half_mean_u2 -
                                 0.5 * (u0[i] * u0[i] + u1[i] * u1[i] + u2[i] * u2[i]);
                 }
+            ft_ns_unmap3(s, s->work1, FT_NS_MAP_READ);
         }
     }
     /* 3. Q from the nine velocity gradients. */

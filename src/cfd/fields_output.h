@@ -28,10 +28,6 @@
 #include "flaptrim/aero.h"
 #include "flaptrim/cfd_model.h"
 
-/* Shared with surface_split.c: out ← Π̂ = −i kd·N̂/|kd|² (normalised: a
- * backward transform gives Π) from work2 = FFT(N), as left by
- * ft_ns_rhs_transforms. Does not touch work2. */
-void ft_ns_pressure_hat(const ft_ns_solver *s, ft_real *out);
 
 /* Where things are and how to scale them. */
 typedef struct {

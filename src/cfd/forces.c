@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd/backend.h"
 #include "cfd/forces.h"
 #include "cfd/omp.h"
 #include "cfd/parts.h"
@@ -165,10 +166,12 @@ static int derivative_weights(const ft_ns_part *p, double w[3])
     return 0;
 }
 
-void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const u[3], int want_loads,
+void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const field[3], int want_loads,
                           double pen_dt)
 {
     double t_start = ft_fft_wtime();
+    ft_real *u[3]; /* the boxes' values on the host */
+    ft_ns_map3(s, field, FT_NS_MAP_READ, u);
     for (int i = 0; i < s->nparts; i++) {
         ft_ns_part *p = &s->parts[i];
         double acc[ACC_COUNT] = {0};
@@ -207,5 +210,6 @@ void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const u[3], int wa
             l->moment[c] = l->moment_penal[c] + l->moment_unsteady[c];
         }
     }
+    ft_ns_unmap3(s, field, FT_NS_MAP_READ);
     s->force_seconds += ft_fft_wtime() - t_start;
 }

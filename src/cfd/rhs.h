@@ -48,7 +48,7 @@ ft_status ft_ns_rhs_complete(ft_ns_solver *s, double t, int want_loads, double p
                              ft_error *err);
 
 /* The penalty on the stretch [*xa, *xb) of the physical row (k, j) that
- * the parts cover (rhs.c: the explicit rate with pen_dt < 0, the exact
+ * the parts cover (kernels_physical.c: the explicit rate with pen_dt < 0, the exact
  * increment δ over pen_dt > 0 from the physical u in work1) into
  * pen[c n[0] + i]; 0 when no part covers the row. */
 int ft_ns_penalty_row(const ft_ns_solver *s, int k, int j, size_t row, double pen_dt,
@@ -121,7 +121,7 @@ static inline void ft_ns_rhs_mode(const ft_ns_rhs_view *v, int i, int jy, int kz
 }
 
 /* work2 ← N̂ on every mode, after ft_ns_rhs_transforms. */
-void ft_ns_rhs_finish(ft_ns_solver *s);
+void ft_ns_rhs_finish(const ft_ns_solver *s);
 
 /* N̂(src, t) into s->work2: ft_ns_rhs_transforms, then ft_ns_rhs_finish.
  * Collective. */

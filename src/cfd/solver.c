@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd/backend.h"
 #include "cfd/parts.h"
-#include "cfd/projection.h"
 #include "cfd/solver.h"
 #include "cfd/sponge.h"
 #include "cfd/omp.h"
@@ -165,10 +165,7 @@ void ft_ns_impose_mean(const ft_ns_solver *s, double t, ft_real *const f[3])
         s->opt.mean_flow_fn(s->opt.mean_flow_ctx, t, u);
     if (s->layout->mirror)
         u[1] = 0.0; /* u_y is odd: it has no mean */
-    for (int c = 0; c < 3; c++) {
-        f[c][0] = u[c];
-        f[c][1] = 0.0;
-    }
+    s->be->set_mean(s, f, u);
 }
 
 /* Memory estimate (flaptrim/ns.h: ft_ns_memory_estimate), next to the
@@ -257,18 +254,23 @@ ft_status ft_ns_create(const ft_ns_options *opt, ft_ns_solver **out, ft_error *e
         goto fail;
     s->layout = ft_fft_get_layout(s->fft);
     /* Local allocations: the ranks agree on the outcome below. */
+    s->be = &ft_ns_backend_cpu;
+    if ((st = s->be->open(s, err)) != FT_OK) {
+        s->be = NULL; /* nothing of it to close */
+        goto fail;
+    }
     st = ft_ns_grid_init(&s->grid, opt->n, opt->length, opt->nu, err);
     if (st == FT_OK && opt->mirror_y)
         ft_ns_grid_mirror_y(&s->grid);
     if (st == FT_OK)
         s->sponge_on = ft_ns_sponge_init(&s->grid, opt->sponge_thickness);
     for (int c = 0; c < 3 && st == FT_OK; c++) {
-        s->uhat[c] = ft_fft_alloc_field(s->fft);
-        s->nprev[c] = ft_fft_alloc_field(s->fft);
-        s->work1[c] = ft_fft_alloc_field(s->fft);
-        s->work2[c] = ft_fft_alloc_field(s->fft);
+        s->uhat[c] = s->be->field_alloc(s);
+        s->nprev[c] = s->be->field_alloc(s);
+        s->work1[c] = s->be->field_alloc(s);
+        s->work2[c] = s->be->field_alloc(s);
         if (opt->scheme != FT_NS_SCHEME_AB2)
-            s->pen[c] = ft_fft_alloc_field(s->fft);
+            s->pen[c] = s->be->field_alloc(s);
         if (!s->uhat[c] || !s->nprev[c] || !s->work1[c] || !s->work2[c] ||
             (opt->scheme != FT_NS_SCHEME_AB2 && !s->pen[c]))
             st = ft_error_set(err, FT_ENOMEM, "cfd: out of memory for the fields (%.1f MiB)",
@@ -295,13 +297,15 @@ void ft_ns_destroy(ft_ns_solver **ps)
         return;
     ft_ns_solver *s = *ps;
     ft_ns_parts_free(s);
-    for (int c = 0; c < 3; c++) {
-        ft_fft_free_field(s->uhat[c]);
-        ft_fft_free_field(s->nprev[c]);
-        ft_fft_free_field(s->work1[c]);
-        ft_fft_free_field(s->work2[c]);
-        ft_fft_free_field(s->pen[c]);
+    for (int c = 0; s->be && c < 3; c++) {
+        s->be->field_free(s, s->uhat[c]);
+        s->be->field_free(s, s->nprev[c]);
+        s->be->field_free(s, s->work1[c]);
+        s->be->field_free(s, s->work2[c]);
+        s->be->field_free(s, s->pen[c]);
     }
+    if (s->be)
+        s->be->close(s);
     free(s->pen_rows);
     ft_ns_grid_free(&s->grid);
     ft_fft_destroy(&s->fft);
@@ -318,7 +322,8 @@ ft_status ft_ns_set_velocity(ft_ns_solver *s, ft_ns_velocity_fn fn, void *ctx, f
     const ft_fft_layout *L = s->layout;
     const ft_ns_grid *g = &s->grid;
     const int nx = L->n[0], ny = L->n[1], nzl = L->nz_local, px = L->px;
-    ft_real *const *u = s->work1; /* s->uhat stays intact on failure */
+    ft_real *u[3]; /* work1 on the host: s->uhat stays intact on failure */
+    ft_ns_map3(s, s->work1, FT_NS_MAP_WRITE, u);
     s->work_ready = 0;
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < nzl; k++)
@@ -338,14 +343,15 @@ ft_status ft_ns_set_velocity(ft_ns_solver *s, ft_ns_velocity_fn fn, void *ctx, f
                 for (int i = 0; i < nx; i++)
                     sum += fabs(u[c][((size_t)k * ny + j) * px + i]);
     }
+    ft_ns_unmap3(s, s->work1, FT_NS_MAP_WRITE);
     ft_fft_sum(s->fft, &sum, 1);
     if (!isfinite(sum))
         return ft_error_set(err, FT_EINVAL, "cfd: the initial velocity is not finite");
     for (int c = 0; c < 3; c++) {
-        ft_fft_forward_parity(s->fft, u[c], ft_ns_polar(c));
-        memcpy(s->uhat[c], u[c], L->field_doubles * sizeof(ft_real));
+        s->be->forward(s, s->work1[c], ft_ns_polar(c));
+        s->be->field_copy(s, s->uhat[c], s->work1[c]);
     }
-    ft_ns_normalise_truncate_project(s, s->uhat);
+    s->be->normalise_truncate_project(s, s->uhat);
     ft_ns_impose_mean(s, s->t, s->uhat);
     s->have_prev = 0;
     return FT_OK;

@@ -13,8 +13,8 @@
  *   diagnostics.c energy, dissipation, divergence, field output
  *
  * Fields: every vector field is three scalar fields of ft_real (cfd/real.h:
- * double, or float in the single-precision build) allocated by the FFT
- * layer, used in place: as real values in physical space or as complex
+ * double, or float in the single-precision build) allocated by the
+ * backend (backend.h), used in place and touched only through it: as real values in physical space or as complex
  * Fourier coefficients (fft.h gives both layouts).
  *   uhat   the state: Fourier coefficients of u, normalised (û = FFT(u)/N)
  *   nprev  E(Δt_{n−1}) N̂^{n−1}: the last right-hand side carried to t_n
@@ -39,6 +39,8 @@
 #include "flaptrim/ns.h"
 
 /* A registered solid part. */
+struct ft_ns_backend; /* cfd/backend.h */
+
 typedef struct {
     const ft_ns_part_type *type;
     void *ctx;
@@ -64,6 +66,8 @@ typedef struct {
 
 struct ft_ns_solver {
     ft_ns_options opt;   /* first: cfd/precision.c reads opt.precision    */
+    const struct ft_ns_backend *be; /* every access to a field (backend.h) */
+    void *be_state;      /* the backend's own (its open/close)             */
     ft_fft *fft;
     const ft_fft_layout *layout;
     ft_ns_grid grid;

@@ -34,10 +34,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "cfd/backend.h"
 #include "cfd/forces.h"
-#include "cfd/omp.h"
 #include "cfd/parts.h"
-#include "cfd/projection.h"
 #include "cfd/rhs.h"
 #include "cfd/stepper.h"
 
@@ -50,73 +49,11 @@ static const double relax_weights[2] = {-1.0, 2.0};
  * transforms. */
 static void velocity_to_physical(ft_ns_solver *s, ft_real *const d[3])
 {
-    const long n = (long)s->layout->field_doubles;
     for (int c = 0; c < 3; c++) {
-        ft_real *w = s->work1[c];
-        const ft_real *u = s->uhat[c], *dc = d ? d[c] : NULL;
-        FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
-        for (long i = 0; i < n; i++)
-            w[i] = dc ? u[i] + dc[i] : u[i];
-        ft_fft_backward_parity(s->fft, w, ft_ns_polar(c));
+        s->be->field_add(s, s->work1[c], s->uhat[c], d ? d[c] : NULL);
+        s->be->backward(s, s->work1[c], ft_ns_polar(c));
     }
     s->work_ready = 0;
-}
-
-/* s->pen ← δ of the exact relaxation over tau from the physical u in
- * work1 with the current masks (zero outside the parts). */
-static void relaxation_pass(ft_ns_solver *s, double tau)
-{
-    const ft_fft_layout *L = s->layout;
-    const int nx = L->n[0], ny = L->n[1], nzl = L->nz_local, px = L->px;
-    FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
-    for (int k = 0; k < nzl; k++)
-        for (int j = 0; j < ny; j++) {
-            const size_t row = ((size_t)k * ny + j) * px;
-            double *pen = s->pen_rows + (size_t)ft_omp_thread() * 3 * nx;
-            int xa = 0, xb = 0;
-            const int covered = ft_ns_penalty_row(s, k, j, row, tau, pen, &xa, &xb);
-            for (int c = 0; c < 3; c++) {
-                ft_real *d = s->pen[c] + row;
-                memset(d, 0, (size_t)nx * sizeof(ft_real));
-                for (int i = xa; covered && i < xb; i++)
-                    d[i] = pen[(size_t)c * nx + i];
-            }
-        }
-}
-
-/* With s->pen holding FFT(δ): p = P D FFT(δ)/N, the projected increment
- * of a sub-step; branch ← branch + p (the branch's state less û),
- * total ← total + w p. With an imposed mean flow p(k = 0) is dropped: the
- * force that holds the mean (a uniform pressure gradient) acts within
- * the sub-problem, so the mean the parts take is given back inside every
- * sub-step, also to the fluid in the parts, which the next sub-step
- * relaxes again; given back only after R, it would sit in the parts
- * until the next step's R and lag the loads by a step (first order). */
-static void add_projected_increment(ft_ns_solver *s, ft_real *const branch[3],
-                                    ft_real *const total[3], double w)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_ns_grid *g = &s->grid;
-    const int hold_mean = s->opt.impose_mean_flow;
-    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
-        const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
-        for (int i = hold_mean && jy == 0 && kz == 0 ? 1 : 0; i < kept; i++) {
-            const size_t m = 2 * (row + i);
-            double re[3], im[3];
-            for (int c = 0; c < 3; c++) {
-                re[c] = s->inv_points * s->pen[c][m];
-                im[c] = s->inv_points * s->pen[c][m + 1];
-            }
-            const double k[3] = {g->kd[0][i], g->kd[1][jy], g->kd[2][kz]};
-            ft_ns_project_mode(k, k[0] * k[0] + k[1] * k[1] + k[2] * k[2], re, im);
-            for (int c = 0; c < 3; c++) {
-                branch[c][m] += re[c];
-                branch[c][m + 1] += im[c];
-                total[c][m] += w * re[c];
-                total[c][m + 1] += w * im[c];
-            }
-        }
-    }
 }
 
 /* R(tau) at s->t, the masks those of s->t, work1 the physical û on entry.
@@ -127,18 +64,17 @@ static void add_projected_increment(ft_ns_solver *s, ft_real *const branch[3],
  * work2 holds a branch's increment, nprev the total. */
 static void relax(ft_ns_solver *s, double tau, int nbranch, const int *msub, const double *w)
 {
-    const size_t bytes = s->layout->field_doubles * sizeof(ft_real);
     ft_real *const br[3] = {s->work2[0], s->work2[1], s->work2[2]};
     ft_real *const tot[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
     for (int c = 0; c < 3; c++)
-        memset(tot[c], 0, bytes);
+        s->be->field_zero(s, tot[c]);
     for (int ip = 0; ip < s->nparts; ip++)
         memset(s->parts[ip].impulse, 0, sizeof s->parts[ip].impulse);
     int work1_is_u = 1;
     for (int b = 0; b < nbranch; b++) {
         const double sub = tau / msub[b];
         for (int c = 0; c < 3; c++)
-            memset(br[c], 0, bytes);
+            s->be->field_zero(s, br[c]);
         for (int r = 0; r < msub[b]; r++) {
             if (r == 0 && !work1_is_u)
                 velocity_to_physical(s, NULL);
@@ -152,20 +88,14 @@ static void relax(ft_ns_solver *s, double tau, int nbranch, const int *msub, con
                     s->parts[ip].impulse[3 + c] +=
                         w[b] * sub * s->parts[ip].loads.moment_penal[c];
                 }
-            relaxation_pass(s, sub);
+            s->be->relaxation_pass(s, sub);
             for (int c = 0; c < 3; c++)
-                ft_fft_forward_parity(s->fft, s->pen[c], ft_ns_polar(c));
-            add_projected_increment(s, br, tot, w[b]);
+                s->be->forward(s, s->pen[c], ft_ns_polar(c));
+            s->be->add_projected_increment(s, br, tot, w[b]);
         }
     }
-    const long n = (long)s->layout->field_doubles;
-    for (int c = 0; c < 3; c++) {
-        ft_real *u = s->uhat[c];
-        const ft_real *t = tot[c];
-        FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
-        for (long i = 0; i < n; i++)
-            u[i] += t[i];
-    }
+    for (int c = 0; c < 3; c++)
+        s->be->field_add(s, s->uhat[c], s->uhat[c], tot[c]);
     ft_ns_impose_mean(s, s->t, s->uhat);
     for (int ip = 0; ip < s->nparts; ip++) {
         ft_ns_loads *l = &s->parts[ip].loads;
@@ -184,41 +114,10 @@ static const double rk_a[3] = {0.0, -5.0 / 9.0, -153.0 / 128.0};
 static const double rk_b[3] = {1.0 / 3.0, 15.0 / 16.0, 8.0 / 15.0};
 static const double rk_c[4] = {0.0, 1.0 / 3.0, 3.0 / 4.0, 1.0};
 
-/* One stage's update straight from the transforms of N̂ (ft_ns_rhs_mode):
- *   q ← a q + Δt N̂,  û ← E(h) (û + b q),  q ← E(h) q,
- * with the decay tables of h set. Outside the 2/3-rule cube û, q and N̂
- * vanish, so only the kept modes are visited. */
-static void stage_update(ft_ns_solver *s, double dt, double a, double b)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_ns_grid *g = &s->grid;
-    const ft_ns_rhs_view v = ft_ns_rhs_view_of(s);
-    ft_real *const uh[3] = {s->uhat[0], s->uhat[1], s->uhat[2]};
-    ft_real *const q[3] = {s->nprev[0], s->nprev[1], s->nprev[2]};
-    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
-        const double eyz = g->decay[1][jy] * g->decay[2][kz];
-        const int kept = (g->keep[1][jy] * g->keep[2][kz] != 0.0) ? g->kept_x : 0;
-        for (int i = 0; i < kept; i++) {
-            const size_t m = 2 * (row + i);
-            double nre[3], nim[3];
-            ft_ns_rhs_mode(&v, i, jy, kz, m, nre, nim);
-            const double e = g->decay[0][i] * eyz;
-            for (int c = 0; c < 3; c++) {
-                const double qr = a * q[c][m] + dt * nre[c], qi = a * q[c][m + 1] + dt * nim[c];
-                uh[c][m] = e * (uh[c][m] + b * qr);
-                uh[c][m + 1] = e * (uh[c][m + 1] + b * qi);
-                q[c][m] = e * qr;
-                q[c][m + 1] = e * qi;
-            }
-        }
-    }
-}
-
 static void copy_state(ft_ns_solver *s, ft_real *const to[3], ft_real *const from[3])
 {
-    const size_t bytes = s->layout->field_doubles * sizeof(ft_real);
     for (int c = 0; c < 3; c++)
-        memcpy(to[c], from[c], bytes);
+        s->be->field_copy(s, to[c], from[c]);
 }
 
 ft_status ft_ns_strang_step(ft_ns_solver *s, double dt_cap, double *dt_out, double *cfl_out,
@@ -255,7 +154,7 @@ ft_status ft_ns_strang_step(ft_ns_solver *s, double dt_cap, double *dt_out, doub
         if (i == 0)
             memcpy(umax_first, s->umax, sizeof umax_first);
         ft_ns_grid_set_decay(&s->grid, (rk_c[i + 1] - rk_c[i]) * dt);
-        stage_update(s, dt, rk_a[i], rk_b[i]);
+        s->be->stage_update(s, dt, rk_a[i], rk_b[i]);
         ft_ns_impose_mean(s, s->t + rk_c[i + 1] * dt, s->uhat);
     }
     if (st != FT_OK) {

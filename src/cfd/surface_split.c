@@ -59,6 +59,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfd/backend.h"
 #include "cfd/fft.h"
 #include "cfd/fields_output.h"
 #include "cfd/omp.h"
@@ -70,28 +71,12 @@
 #include "flaptrim/cfd_masks.h"
 #include "flaptrim/ns_io.h"
 
-/* out ← −ν kd² û_c: the Fourier coefficients of ν ∇²u_c. */
-static void laplacian_hat(const ft_ns_solver *s, int c, ft_real *out)
+/* out (unpadded local layout) ← sign · field (physical, padded) [+ out
+ * when add], on the host. */
+static void store_rows(const ft_ns_solver *s, ft_real *field, double sign, int add, double *out)
 {
     const ft_fft_layout *L = s->layout;
-    const ft_ns_grid *g = &s->grid;
-    const double nu = s->opt.nu;
-    const ft_real *u = s->uhat[c];
-    FT_NS_FOREACH_ROW(L, s->opt.threads, row, jy, kz) {
-        const double ky = g->kd[1][jy], kzv = g->kd[2][kz];
-        for (int i = 0; i < L->nkx; i++) {
-            size_t m = 2 * (row + i);
-            const double kx = g->kd[0][i];
-            const double a = -nu * (kx * kx + ky * ky + kzv * kzv);
-            out[m] = a * u[m];
-            out[m + 1] = a * u[m + 1];
-        }
-    }
-}
-
-/* out (unpadded local layout) ← sign · f (physical, padded) [+ out when add]. */
-static void store_rows(const ft_fft_layout *L, const ft_real *f, double sign, int add, double *out)
-{
+    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {
             const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
@@ -99,6 +84,7 @@ static void store_rows(const ft_fft_layout *L, const ft_real *f, double sign, in
             for (int i = 0; i < L->n[0]; i++)
                 dst[i] = add ? dst[i] + sign * src[i] : sign * src[i];
         }
+    s->be->unmap(s, field, FT_NS_MAP_READ);
 }
 
 ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
@@ -110,7 +96,7 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
         if (!pressure[c] || !viscous[c])
             return ft_error_set(err, FT_EINVAL, "cfd: split_density needs six output arrays");
     const ft_fft_layout *L = s->layout;
-    const size_t bytes = L->field_doubles * sizeof(ft_real);
+    const ft_ns_backend *be = s->be;
     ft_real *const *w1 = s->work1, *const *w2 = s->work2;
     s->work_ready = 0;
     /* 1. Π̂ from one right-hand side at the current time (its load-history
@@ -120,38 +106,42 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
     ft_status st = ft_ns_rhs_transforms(s, s->t, s->uhat, 0, err);
     if (st != FT_OK)
         return st;
-    ft_ns_pressure_hat(s, w1[0]);
+    be->pressure_hat(s, w1[0]);
     for (int a = 0; a < 3; a++) {
-        ft_ns_derivative_hat(s, w1[0], a, 1.0, w2[a]);
-        ft_fft_backward_parity(s->fft, w2[a], ft_ns_polar(a)); /* ∂_a Π */
-        store_rows(L, w2[a], -1.0, 0, pressure[a]);
+        be->derivative_hat(s, w1[0], a, 1.0, w2[a]);
+        be->backward(s, w2[a], ft_ns_polar(a)); /* ∂_a Π */
+        store_rows(s, w2[a], -1.0, 0, pressure[a]);
     }
-    /* 2. + ∇(|u|²/2): u on the grid, e = |u|²/2, ê = FFT(e)/N. */
+    /* 2. + ∇(|u|²/2): u on the grid, e = |u|²/2 (on the host), ê = FFT(e)/N. */
     for (int c = 0; c < 3; c++) {
-        memcpy(w1[c], s->uhat[c], bytes);
-        ft_fft_backward_parity(s->fft, w1[c], ft_ns_polar(c));
+        be->field_copy(s, w1[c], s->uhat[c]);
+        be->backward(s, w1[c], ft_ns_polar(c));
     }
-    ft_real *e = w2[0];
+    ft_real *u[3];
+    ft_ns_map3(s, w1, FT_NS_MAP_READ, u);
+    ft_real *e = be->map(s, w2[0], FT_NS_MAP_WRITE);
     FT_OMP(parallel for collapse(2) schedule(static) num_threads(s->opt.threads))
     for (int k = 0; k < L->nz_local; k++)
         for (int j = 0; j < L->n[1]; j++) {
             size_t row = ((size_t)k * L->n[1] + j) * L->px;
             for (int i = 0; i < L->n[0]; i++) {
-                double u0 = w1[0][row + i], u1 = w1[1][row + i], u2 = w1[2][row + i];
+                double u0 = u[0][row + i], u1 = u[1][row + i], u2 = u[2][row + i];
                 e[row + i] = 0.5 * (u0 * u0 + u1 * u1 + u2 * u2);
             }
         }
-    ft_fft_forward_parity(s->fft, e, FT_FFT_EVEN); /* |u|²/2 */
+    be->unmap(s, w2[0], FT_NS_MAP_WRITE);
+    ft_ns_unmap3(s, w1, FT_NS_MAP_READ);
+    be->forward(s, w2[0], FT_FFT_EVEN); /* |u|²/2 */
     for (int a = 0; a < 3; a++) {
-        ft_ns_derivative_hat(s, e, a, s->inv_points, w1[a]);
-        ft_fft_backward_parity(s->fft, w1[a], ft_ns_polar(a));
-        store_rows(L, w1[a], 1.0, 1, pressure[a]);
+        be->derivative_hat(s, w2[0], a, s->inv_points, w1[a]);
+        be->backward(s, w1[a], ft_ns_polar(a));
+        store_rows(s, w1[a], 1.0, 1, pressure[a]);
     }
     /* 3. f_v = ν ∇²u. */
     for (int c = 0; c < 3; c++) {
-        laplacian_hat(s, c, w1[c]);
-        ft_fft_backward_parity(s->fft, w1[c], ft_ns_polar(c));
-        store_rows(L, w1[c], 1.0, 0, viscous[c]);
+        be->laplacian_hat(s, s->uhat[c], w1[c]);
+        be->backward(s, w1[c], ft_ns_polar(c));
+        store_rows(s, w1[c], 1.0, 0, viscous[c]);
     }
     return FT_OK;
 }
