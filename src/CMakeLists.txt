@@ -23,7 +23,7 @@ set(FT_IO io/csv.c io/json.c io/json_exact.c io/stale_temps.c io/plot.c io/fsuti
 set(FT_CFD_PRECISION cfd/fft_fftw.c cfd/fft_mirror.c cfd/solver.c cfd/rhs.c cfd/projection.c
   cfd/stepper.c cfd/stepper_strang.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
-  cfd/surface_split.c cfd/backend_cpu.c cfd/kernels_physical.c
+  cfd/surface_split.c cfd/backend_cpu.c cfd/backend_guard.c cfd/kernels_physical.c
   cfd/kernels_spectral.c cfd/kernels_step.c)
 set(FT_CFD ${FT_CFD_PRECISION} cfd/precision.c cfd/grid.c cfd/sponge.c
   cfd/cfd_model.c cfd/cfd_options.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)

@@ -212,6 +212,11 @@ typedef struct ft_ns_options {
      * along y only and no mean flow along y (the y component of
      * mean_flow_fn is ignored). Default 0: the full box. */
     int mirror_y;
+    /* 1: the guard backend (src/cfd/backend.h): the CPU kernels with the
+     * field memory kept inaccessible outside the backend's entries, so
+     * that a field access past the backend table faults. For tests; no
+     * case-file key. Default 0: the CPU backend. */
+    int guard_fields;
 } ft_ns_options;
 
 /* Defaults as documented above; n = 32 and length = 2π per axis,

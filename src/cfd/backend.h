@@ -18,7 +18,9 @@
  *  - a field passed to an entry is not mapped at the time;
  *  - "local": no communication; the transforms are collective with the
  *    MPI FFT backend, as fft.h says; no entry fails (allocation aside).
- * The CPU table (backend_cpu.c) is the solver's original code. */
+ * The CPU table (backend_cpu.c) is the solver's original code; the guard
+ * table (backend_guard.c) is the CPU one with field memory kept PROT_NONE
+ * outside entries and map windows, for tests. */
 #ifndef FT_CFD_BACKEND_H
 #define FT_CFD_BACKEND_H
 
@@ -130,6 +132,7 @@ typedef struct ft_ns_backend {
 
 /* The tables (const: no mutable global state). */
 extern const ft_ns_backend ft_ns_backend_cpu;
+extern const ft_ns_backend ft_ns_backend_guard;
 
 /* A vector field's three maps and unmaps (host[c] ← map of f[c]). */
 static inline void ft_ns_map3(const ft_ns_solver *s, ft_real *const f[3], ft_ns_map_mode mode,

@@ -130,6 +130,7 @@
 #define ft_ns_penalty_row FT_NS_INTERNAL_NAME(ft_ns_penalty_row)
 #define ft_ns_choose_dt FT_NS_INTERNAL_NAME(ft_ns_choose_dt)
 #define ft_ns_backend_cpu FT_NS_INTERNAL_NAME(ft_ns_backend_cpu)
+#define ft_ns_backend_guard FT_NS_INTERNAL_NAME(ft_ns_backend_guard)
 #define ft_ns_cpu_nonlinear_pass FT_NS_INTERNAL_NAME(ft_ns_cpu_nonlinear_pass)
 #define ft_ns_cpu_relaxation_pass FT_NS_INTERNAL_NAME(ft_ns_cpu_relaxation_pass)
 #define ft_ns_cpu_max_abs FT_NS_INTERNAL_NAME(ft_ns_cpu_max_abs)

@@ -254,7 +254,7 @@ ft_status ft_ns_create(const ft_ns_options *opt, ft_ns_solver **out, ft_error *e
         goto fail;
     s->layout = ft_fft_get_layout(s->fft);
     /* Local allocations: the ranks agree on the outcome below. */
-    s->be = &ft_ns_backend_cpu;
+    s->be = opt->guard_fields ? &ft_ns_backend_guard : &ft_ns_backend_cpu;
     if ((st = s->be->open(s, err)) != FT_OK) {
         s->be = NULL; /* nothing of it to close */
         goto fail;
