@@ -185,6 +185,62 @@ static inline void cfd_model_run_free(cfd_model_run *mr)
     ft_aero_destroy(&mr->m);
 }
 
+/* The symmetric forward flight of the half-box and backend tests: wings
+ * of the baseline (identical kinematics) in mid-stroke, the body an
+ * ellipsoid on the mirror plane, a sponge, u_∞ along −x, Ω along y: every
+ * term of the solver, on n³ in a box of 3.6 (wings clear of the faces).
+ * cfd_symmetric_options fills the options (the caller may change more
+ * before ft_ns_create); cfd_symmetric_parts adds the right wing, on the full
+ * box the left one, and the body, their indices into id[0..2] (id[1] = −1
+ * on the half box). Full box: the CG at y = Ly/2; half box: on y = 0. */
+static inline void cfd_symmetric_options(ft_ns_options *o, int n, int half, ft_ns_scheme scheme)
+{
+    ft_ns_options_default(o);
+    for (int k = 0; k < 3; k++) {
+        o->n[k] = n;
+        o->length[k] = 3.6;
+        o->sponge_thickness[k] = 0.3;
+    }
+    o->nu = 0.02;
+    o->c_eta = 1e-2;
+    o->c_sponge = 0.05;
+    o->cfl = 0.2;
+    o->dt_max = 0.01;
+    o->scheme = scheme;
+    o->impose_mean_flow = 1;
+    o->mean_flow[0] = -0.3;
+    o->frame_rotation[1] = 0.2;
+    o->mirror_y = half;
+}
+
+static inline void cfd_symmetric_parts(ft_ns_solver *s, const fixture *fx, int n, int half,
+                                       int id[3])
+{
+    const double dx = 3.6 / n;
+    ft_error err;
+    const double origin[3] = {1.8, half ? 0.0 : 1.8, 1.8};
+    id[1] = -1;
+    for (int side = 0; side < (half ? 1 : 2); side++) {
+        ft_cfd_wing w = cfd_wing_desc(fx, (ft_wing_side)side, dx);
+        memcpy(w.origin, origin, sizeof w.origin);
+        ft_cfd_wing_default_mask(dx, &w.thickness, &w.smoothing); /* clear of y = 0 */
+        if (ft_cfd_add_wing(s, &w, &id[side], &err) != FT_OK)
+            fail_msg("wing: %s", err.message);
+    }
+    ft_ns_ellipsoid e;
+    memset(&e, 0, sizeof e);
+    memcpy(e.center, origin, sizeof e.center);
+    /* semi-axes > h: χ = 1 at the centre, whose point is on the plane (for
+     * a < h the first-order distance there depends on the direction of a
+     * round-off offset, and so would the full box's mask) */
+    e.semi_axes[0] = 0.4;
+    e.semi_axes[1] = e.semi_axes[2] = 0.2;
+    e.smoothing = dx;
+    if (ft_ns_add_ellipsoid(s, &e, &id[2], &err) != FT_OK ||
+        ft_ns_set_moment_point(s, id[2], origin, &err) != FT_OK)
+        fail_msg("body: %s", err.message);
+}
+
 /* ---- comparisons ---------------------------------------------------------- */
 
 /* How many of the n doubles differ (!=: a NaN differs from everything). */

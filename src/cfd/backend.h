@@ -59,6 +59,12 @@ typedef struct ft_ns_backend {
      * undefined afterwards unless mode is RW). */
     ft_real *(*map)(const ft_ns_solver *s, ft_real *f, ft_ns_map_mode mode);
     void (*unmap)(const ft_ns_solver *s, ft_real *f, ft_ns_map_mode mode);
+    /* out[c][(k cy + j) cx + i] ← f[c] at physical point (lo + (i, j, k))
+     * of box b (global indices, b->count points, inside this rank's
+     * z-planes; cx, cy = b->count[0], [1]): a part's box of a vector field
+     * without moving the field (the loads, every step). out: host memory. */
+    void (*gather_box)(const ft_ns_solver *s, ft_real *const f[3], const ft_ns_box *b,
+                       ft_real *const out[3]);
 
     /* ---- transforms (collective with MPI) ------------------------------ */
     /* In place, unnormalised, fft.h's ft_fft_forward_parity and

@@ -55,6 +55,21 @@ static void cpu_unmap(const ft_ns_solver *s, ft_real *f, ft_ns_map_mode mode)
     (void)s, (void)f, (void)mode;
 }
 
+static void cpu_gather_box(const ft_ns_solver *s, ft_real *const f[3], const ft_ns_box *b,
+                           ft_real *const out[3])
+{
+    const ft_fft_layout *L = s->layout;
+    const int cx = b->count[0], cy = b->count[1], cz = b->count[2];
+    for (int c = 0; c < 3; c++)
+        for (int k = 0; k < cz; k++)
+            for (int j = 0; j < cy; j++) {
+                const ft_real *src =
+                    f[c] + ((size_t)(b->lo[2] + k - L->z0) * L->n[1] + (b->lo[1] + j)) * L->px +
+                    b->lo[0];
+                memcpy(out[c] + ((size_t)k * cy + j) * cx, src, (size_t)cx * sizeof(ft_real));
+            }
+}
+
 static void cpu_forward(const ft_ns_solver *s, ft_real *f, ft_fft_parity parity)
 {
     ft_fft_forward_parity(s->fft, f, parity);
@@ -93,6 +108,7 @@ const ft_ns_backend ft_ns_backend_cpu = {
     .field_add = cpu_field_add,
     .map = cpu_map,
     .unmap = cpu_unmap,
+    .gather_box = cpu_gather_box,
     .forward = cpu_forward,
     .backward = cpu_backward,
     .max_abs = ft_ns_cpu_max_abs,

@@ -148,6 +148,7 @@ typedef ft_real *const *vec_p;
 GUARD_VOID(field_zero, (solver_p s, ft_real *f), (s, f))
 GUARD_VOID(field_copy, (solver_p s, ft_real *to, const ft_real *from), (s, to, from))
 GUARD_VOID(field_add, (solver_p s, ft_real *o, const ft_real *a, const ft_real *b), (s, o, a, b))
+GUARD_VOID(gather_box, (solver_p s, vec_p f, const ft_ns_box *b, vec_p out), (s, f, b, out))
 GUARD_VOID(forward, (solver_p s, ft_real *f, ft_fft_parity p), (s, f, p))
 GUARD_VOID(backward, (solver_p s, ft_real *f, ft_fft_parity p), (s, f, p))
 GUARD_DOUBLE(max_abs, (solver_p s, const ft_real *f), (s, f))
@@ -183,6 +184,7 @@ const ft_ns_backend ft_ns_backend_guard = {
     .field_add = guard_field_add,
     .map = guard_map,
     .unmap = guard_unmap,
+    .gather_box = guard_gather_box,
     .forward = guard_forward,
     .backward = guard_backward,
     .max_abs = guard_max_abs,

@@ -21,10 +21,12 @@ enum {
 };
 
 /* Sums of one z-plane kb of the part's box into out[ACC_COUNT], moments
- * about x0; rows weighted by the mirror weight (grid.h) when `mirror`. */
+ * about x0; rows weighted by the mirror weight (grid.h) when `mirror`. u:
+ * the velocity on the part's box (gathered: the box's layout) or on the
+ * grid (a mapped field). */
 static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
-                            int want_loads, double pen_dt, int kb, const double x0[3],
-                            int mirror, double out[ACC_COUNT])
+                            int gathered, int want_loads, double pen_dt, int kb,
+                            const double x0[3], int mirror, double out[ACC_COUNT])
 {
     const ft_fft_layout *L = s->layout;
     const double inv_eta = 1.0 / s->opt.c_eta;
@@ -36,7 +38,9 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real 
     for (int jb = 0; jb < cy; jb++) {
         double a[ACC_COUNT] = {0};
         size_t brow = ((size_t)kb * cy + jb) * cx;
-        size_t grow = ((size_t)(lo[2] + kb - L->z0) * L->n[1] + (lo[1] + jb)) * L->px + lo[0];
+        size_t grow = gathered ? brow
+                               : ((size_t)(lo[2] + kb - L->z0) * L->n[1] + (lo[1] + jb)) * L->px +
+                                     lo[0];
         const double y = (lo[1] + jb) * dx[1], z = (lo[2] + kb) * dx[2];
         for (int ib = 0; ib < cx; ib++) {
             double chi = p->chi[brow + ib];
@@ -81,7 +85,7 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real 
  * the order they finish). Falls back to one thread's order if the partial
  * array cannot be allocated. */
 static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
-                          int want_loads, double pen_dt, double acc[ACC_COUNT])
+                          int gathered, int want_loads, double pen_dt, double acc[ACC_COUNT])
 {
     const int cz = p->box.count[2];
     /* a part on the mirror plane: moments about x0's foot on the plane
@@ -94,7 +98,7 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *c
     if (part) {
         FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
         for (int kb = 0; kb < cz; kb++)
-            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror,
+            plane_integrals(s, p, u, gathered, want_loads, pen_dt, kb, x0, mirror,
                             part + (size_t)kb * ACC_COUNT);
         for (int kb = 0; kb < cz; kb++)
             for (int i = 0; i < ACC_COUNT; i++)
@@ -103,7 +107,7 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *c
     } else {
         double a[ACC_COUNT];
         for (int kb = 0; kb < cz; kb++) {
-            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror, a);
+            plane_integrals(s, p, u, gathered, want_loads, pen_dt, kb, x0, mirror, a);
             for (int i = 0; i < ACC_COUNT; i++)
                 total[i] += a[i];
         }
@@ -166,17 +170,36 @@ static int derivative_weights(const ft_ns_part *p, double w[3])
     return 0;
 }
 
+/* The box integrals of part p from the physical velocity `field`: on the
+ * part's box gathered by the backend (a few points cross to the host), or,
+ * when the box buffer cannot be allocated, on the whole mapped field. */
+static void part_integrals(ft_ns_solver *s, const ft_ns_part *p, ft_real *const field[3],
+                           int want_loads, double pen_dt, double acc[ACC_COUNT])
+{
+    const size_t n = (size_t)p->box.count[0] * p->box.count[1] * p->box.count[2];
+    ft_real *box = malloc(3 * (n > 0 ? n : 1) * sizeof *box);
+    if (box) {
+        ft_real *const u[3] = {box, box + n, box + 2 * n};
+        s->be->gather_box(s, field, &p->box, u);
+        box_integrals(s, p, u, 1, want_loads, pen_dt, acc);
+        free(box);
+        return;
+    }
+    ft_real *u[3];
+    ft_ns_map3(s, field, FT_NS_MAP_READ, u);
+    box_integrals(s, p, u, 0, want_loads, pen_dt, acc);
+    ft_ns_unmap3(s, field, FT_NS_MAP_READ);
+}
+
 void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const field[3], int want_loads,
                           double pen_dt)
 {
     double t_start = ft_fft_wtime();
-    ft_real *u[3]; /* the boxes' values on the host */
-    ft_ns_map3(s, field, FT_NS_MAP_READ, u);
     for (int i = 0; i < s->nparts; i++) {
         ft_ns_part *p = &s->parts[i];
         double acc[ACC_COUNT] = {0};
         if (!p->empty)
-            box_integrals(s, p, u, want_loads, pen_dt, acc);
+            part_integrals(s, p, field, want_loads, pen_dt, acc);
         ft_fft_sum(s->fft, acc, ACC_COUNT);
         if (s->layout->mirror && p->on_mirror == 1)
             mirror_whole(p, acc);
@@ -210,6 +233,5 @@ void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const field[3], in
             l->moment[c] = l->moment_penal[c] + l->moment_unsteady[c];
         }
     }
-    ft_ns_unmap3(s, field, FT_NS_MAP_READ);
     s->force_seconds += ft_fft_wtime() - t_start;
 }

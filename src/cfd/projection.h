@@ -39,8 +39,8 @@ static inline void ft_ns_curl_mode(const double k[3], const double re[3], const 
 }
 
 /* out ← scale · i kd_axis f̂ for a Fourier field f (out must not alias f):
- * the coefficients of scale · ∂f/∂x_axis. Inline, so that a constant
- * scale (1.0: exact) folds into the loop. */
+ * the coefficients of scale · ∂f/∂x_axis (the CPU backend's
+ * derivative_hat, backend_cpu.c; scale 1.0 is exact). */
 static inline void ft_ns_derivative_hat(const ft_ns_solver *s, const ft_real *f, int axis,
                                         double scale, ft_real *out)
 {

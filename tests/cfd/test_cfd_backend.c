@@ -43,57 +43,24 @@
 
 /* ---- the guard against the CPU backend on the insect -------------------- */
 
-/* The hover of test_cfd_symmetry's set-up: the baseline's wings in
- * mid-stroke, an ellipsoid body, a sponge, a free stream and a frame
- * rotation (every term of the step), on n³. */
+/* cfd_fixtures.h's symmetric forward flight (the baseline's wings and an
+ * ellipsoid body, sponge, free stream, frame rotation: every term of the
+ * step) on n³, 2 threads, with the CPU or the guard backend. */
 static ft_ns_solver *insect(const fixture *fx, int n, int half, ft_ns_scheme scheme,
                             ft_ns_precision prec, int guard, int *nparts)
 {
-    const double box = 3.6, dx = box / n;
     ft_ns_options o;
-    ft_ns_options_default(&o);
-    for (int k = 0; k < 3; k++) {
-        o.n[k] = n;
-        o.length[k] = box;
-        o.sponge_thickness[k] = 0.3;
-    }
-    o.nu = 0.02;
-    o.c_eta = 1e-2;
-    o.c_sponge = 0.05;
-    o.dt_max = 0.01;
-    o.scheme = scheme;
+    cfd_symmetric_options(&o, n, half, scheme);
     o.precision = prec;
-    o.impose_mean_flow = 1;
-    o.mean_flow[0] = -0.3;
-    o.frame_rotation[1] = 0.2;
-    o.mirror_y = half;
     o.threads = 2;
     o.guard_fields = guard;
     ft_error err;
     ft_ns_solver *s = NULL;
     if (ft_ns_create(&o, &s, &err) != FT_OK)
         fail_msg("create: %s", err.message);
-    const double origin[3] = {1.8, half ? 0.0 : 1.8, 1.8};
-    *nparts = 0;
-    for (int side = 0; side < (half ? 1 : 2); side++) {
-        ft_cfd_wing w = cfd_wing_desc(fx, (ft_wing_side)side, dx);
-        memcpy(w.origin, origin, sizeof w.origin);
-        ft_cfd_wing_default_mask(dx, &w.thickness, &w.smoothing);
-        int id;
-        if (ft_cfd_add_wing(s, &w, &id, &err) != FT_OK)
-            fail_msg("wing: %s", err.message);
-        (*nparts)++;
-    }
-    ft_ns_ellipsoid e;
-    memset(&e, 0, sizeof e);
-    memcpy(e.center, origin, sizeof e.center);
-    e.semi_axes[0] = 0.4;
-    e.semi_axes[1] = e.semi_axes[2] = 0.2;
-    e.smoothing = dx;
-    int id;
-    if (ft_ns_add_ellipsoid(s, &e, &id, &err) != FT_OK)
-        fail_msg("body: %s", err.message);
-    (*nparts)++;
+    int id[3];
+    cfd_symmetric_parts(s, fx, n, half, id);
+    *nparts = half ? 2 : 3;
     return s;
 }
 
@@ -301,6 +268,8 @@ static void test_guard_faults_outside_entries(void **state)
 
 /* ---- kernel conformance ------------------------------------------------- */
 
+enum { NX = 12, NY = 10, NZ = 8, FIELDS = 24 };
+
 /* A solver of a table on a small odd-shaped grid (all three axes differ,
  * so a swapped index shows), its fields, and host copies of them. */
 typedef struct {
@@ -309,9 +278,8 @@ typedef struct {
     const ft_ns_grid *g;
     size_t nd;     /* values per field */
     double *ref;   /* FIELDS host buffers for the reference */
+    double *H[FIELDS]; /* ref, field by field */
 } conf;
-
-enum { NX = 12, NY = 10, NZ = 8, FIELDS = 24 };
 
 static void conf_make(conf *c, int guard, int sponge)
 {
@@ -336,6 +304,8 @@ static void conf_make(conf *c, int guard, int sponge)
     c->nd = c->L->field_doubles;
     c->ref = calloc(FIELDS * c->nd, sizeof *c->ref);
     assert_non_null(c->ref);
+    for (int i = 0; i < FIELDS; i++)
+        c->H[i] = c->ref + (size_t)i * c->nd;
 }
 
 static void conf_free(conf *c)
@@ -418,9 +388,7 @@ static void conform(int guard)
     const ft_ns_backend *be = s->be;
     const ft_ns_grid *g = c.g;
     const size_t nd = c.nd, modes = (size_t)c.L->n_slow_local * c.L->n_mid * c.L->nkx;
-    double *H[FIELDS];
-    for (int i = 0; i < FIELDS; i++)
-        H[i] = c.ref + (size_t)i * nd;
+    double *const *H = c.H;
     ft_real *const *U = s->uhat, *const *W1 = s->work1, *const *W2 = s->work2,
                    *const *NP = s->nprev;
     /* ---- field_zero, field_copy, field_add ---- */
@@ -437,6 +405,25 @@ static void conform(int guard)
     be->field_zero(s, W1[1]);
     memset(H[3], 0, nd * sizeof(double));
     CHECK("field_zero", differ(&c, W1[1], H[3], 0));
+    /* ---- gather_box: a box of a physical vector field, box layout ---- */
+    {
+        const ft_ns_box b = {.lo = {2, 3, 1}, .count = {5, 4, 3}, .dx = {0, 0, 0}};
+        const size_t nb = 5 * 4 * 3;
+        ft_real box[3 * 60];
+        ft_real *const out[3] = {box, box + nb, box + 2 * nb};
+        for (int a = 0; a < 3; a++)
+            fill(&c, W1[a], H[a], 5 + (uint64_t)a);
+        be->gather_box(s, W1, &b, out);
+        double d = 0.0;
+        for (int a = 0; a < 3; a++)
+            for (int k = 0; k < 3; k++)
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < 5; i++) {
+                        size_t at = ((size_t)(1 + k) * NY + 3 + j) * c.L->px + 2 + i;
+                        d = fmax(d, fabs(out[a][((size_t)k * 4 + j) * 5 + i] - H[a][at]));
+                    }
+        CHECK("gather_box", d);
+    }
     /* ---- curl, divergence, derivative, Laplacian ---- */
     for (int a = 0; a < 3; a++)
         fill(&c, U[a], H[a], 10 + (uint64_t)a);
@@ -615,9 +602,7 @@ static void conform_step(int guard)
     const ft_ns_backend *be = s->be;
     const ft_ns_grid *g = c.g;
     const size_t nd = c.nd, modes = (size_t)c.L->n_slow_local * c.L->n_mid * c.L->nkx;
-    double *H[FIELDS];
-    for (int i = 0; i < FIELDS; i++)
-        H[i] = c.ref + (size_t)i * nd;
+    double *const *H = c.H;
     ft_real *const *U = s->uhat, *const *W1 = s->work1, *const *W2 = s->work2,
                    *const *NP = s->nprev, *const *PEN = s->pen;
     double *const Hu[3] = {H[0], H[1], H[2]}, *const Hnl[3] = {H[3], H[4], H[5]},
@@ -763,9 +748,7 @@ static void conform_sponge(int guard)
     ft_ns_solver *s = c.s;
     const ft_ns_backend *be = s->be;
     const ft_ns_grid *g = c.g;
-    double *H[FIELDS];
-    for (int i = 0; i < FIELDS; i++)
-        H[i] = c.ref + (size_t)i * c.nd;
+    double *const *H = c.H;
     assert_true(s->sponge_on);
     for (int a = 0; a < 3; a++) {
         fill(&c, s->work1[a], H[a], 180 + (uint64_t)a);

@@ -225,11 +225,8 @@ static void test_mirror_refuses_odd_ny(void **state)
 
 /* ---- the half-box solver against the full box ------------------------ */
 
-/* A symmetric forward flight with a pitch-rate frame: wings of the
- * baseline (identical kinematics) in mid-stroke, the body an ellipsoid on
- * the mirror plane, a sponge, u_∞ along −x, Ω along y: every term of the
- * solver. Full box: the CG at y = Ly/2, both wings; half box: the CG on
- * y = 0, the right wing only. */
+/* The symmetric forward flight of cfd_fixtures.h (cfd_symmetric_options):
+ * full box with both wings, half box with the right wing only. */
 enum { RIGHT = 0, LEFT = 1, BODY = 2 };
 typedef struct {
     ft_ns_solver *s;
@@ -238,48 +235,12 @@ typedef struct {
 
 static void sym_make(sym_run *r, const fixture *fx, int n, int half, ft_ns_scheme scheme)
 {
-    const double box = 3.6, dx = box / n; /* wings clear of the faces */
     ft_ns_options o;
-    ft_ns_options_default(&o);
-    for (int k = 0; k < 3; k++) {
-        o.n[k] = n;
-        o.length[k] = box;
-        o.sponge_thickness[k] = 0.3;
-    }
-    o.nu = 0.02;
-    o.c_eta = 1e-2;
-    o.c_sponge = 0.05;
-    o.cfl = 0.2;
-    o.dt_max = 0.01;
-    o.scheme = scheme;
-    o.impose_mean_flow = 1;
-    o.mean_flow[0] = -0.3;
-    o.frame_rotation[1] = 0.2;
-    o.mirror_y = half;
+    cfd_symmetric_options(&o, n, half, scheme);
     ft_error err;
     if (ft_ns_create(&o, &r->s, &err) != FT_OK)
         fail_msg("create: %s", err.message);
-    const double origin[3] = {1.8, half ? 0.0 : 1.8, 1.8};
-    r->id[LEFT] = -1;
-    for (int side = 0; side < (half ? 1 : 2); side++) {
-        ft_cfd_wing w = cfd_wing_desc(fx, (ft_wing_side)side, dx);
-        memcpy(w.origin, origin, sizeof w.origin);
-        ft_cfd_wing_default_mask(dx, &w.thickness, &w.smoothing); /* clear of y = 0 */
-        if (ft_cfd_add_wing(r->s, &w, &r->id[side], &err) != FT_OK)
-            fail_msg("wing: %s", err.message);
-    }
-    ft_ns_ellipsoid e;
-    memset(&e, 0, sizeof e);
-    memcpy(e.center, origin, sizeof e.center);
-    /* semi-axes > h: χ = 1 at the centre, whose point is on the plane (for
-     * a < h the first-order distance there depends on the direction of a
-     * round-off offset, and so would the full box's mask) */
-    e.semi_axes[0] = 0.4;
-    e.semi_axes[1] = e.semi_axes[2] = 0.2;
-    e.smoothing = dx;
-    if (ft_ns_add_ellipsoid(r->s, &e, &r->id[BODY], &err) != FT_OK ||
-        ft_ns_set_moment_point(r->s, r->id[BODY], origin, &err) != FT_OK)
-        fail_msg("body: %s", err.message);
+    cfd_symmetric_parts(r->s, fx, n, half, r->id);
 }
 
 /* |a − b| over the six load components, and max(|a|) for the scale. */
