@@ -24,7 +24,7 @@ set(FT_CFD_PRECISION cfd/fft_fftw.c cfd/fft_mirror.c cfd/solver.c cfd/rhs.c cfd/
   cfd/stepper.c cfd/stepper_strang.c cfd/parts.c cfd/forces.c cfd/mask_ellipsoid.c cfd/diagnostics.c
   cfd/mask_wing.c cfd/checkpoint_state.c cfd/fields_output.c cfd/model_checkpoint.c
   cfd/surface_split.c cfd/backend_cpu.c cfd/backend_guard.c cfd/kernels_physical.c
-  cfd/kernels_spectral.c cfd/kernels_step.c)
+  cfd/kernels_spectral.c cfd/kernels_ab2.c cfd/kernels_rk3.c)
 set(FT_CFD ${FT_CFD_PRECISION} cfd/precision.c cfd/grid.c cfd/sponge.c
   cfd/cfd_model.c cfd/cfd_options.c cfd/symmetry.c cfd/domain.c cfd/richardson.c cfd/levels.c)
 # results: the files and JSON documents of the commands (loads histories,

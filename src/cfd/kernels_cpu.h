@@ -18,11 +18,13 @@ void ft_ns_cpu_pressure_hat(const ft_ns_solver *s, ft_real *out);
 void ft_ns_cpu_laplacian_hat(const ft_ns_solver *s, const ft_real *u, ft_real *out);
 double ft_ns_cpu_spectral_sum(const ft_ns_solver *s, ft_real *const f[3], int power);
 
-/* kernels_step.c */
+/* kernels_ab2.c */
 void ft_ns_cpu_ab2_update(const ft_ns_solver *s, double b10, double b11, int split);
 void ft_ns_cpu_add_penalty(const ft_ns_solver *s);
 void ft_ns_cpu_heun_predict(const ft_ns_solver *s, double dt);
 void ft_ns_cpu_heun_correct(const ft_ns_solver *s, double dt);
+
+/* kernels_rk3.c */
 void ft_ns_cpu_add_projected_increment(const ft_ns_solver *s, ft_real *const branch[3],
                                        ft_real *const total[3], double w);
 void ft_ns_cpu_stage_update(const ft_ns_solver *s, double dt, double a, double b);

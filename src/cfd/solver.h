@@ -12,8 +12,8 @@
  *   mask_ellipsoid.c  the ellipsoid/sphere mask provider
  *   diagnostics.c energy, dissipation, divergence, field output
  *   backend.h     the table every field access goes through: backend_cpu.c
- *                 (kernels_physical.c, kernels_spectral.c, kernels_step.c
- *                 and the passes above), backend_guard.c for tests
+ *                 (kernels_physical.c, kernels_spectral.c, kernels_ab2.c,
+ *                 kernels_rk3.c and the passes above), backend_guard.c for tests
  *
  * Fields: every vector field is three scalar fields of ft_real (cfd/real.h:
  * double, or float in the single-precision build) allocated by the
