@@ -9,8 +9,9 @@
  *    kills a child process (and does not with the CPU backend), so the
  *    first check can fail;
  *  - conformance of each kernel of a table against a plain formula written
- *    here, on random fields (run for the CPU and the guard table; a new
- *    backend is added to `tables`). Tolerance 1e-12 of the field's largest
+ *    here, on random fields, the penalized passes with a moving ellipsoid's
+ *    masks (run for the CPU and the guard table, picked by guard_fields; a
+ *    new backend gets its own selection and goes through the same loop). Tolerance 1e-12 of the field's largest
  *    value: the formulas here take other operation orders (divisions
  *    instead of reciprocals, other sums), so results differ by a few ulp
  *    of the largest term; a wrong index, sign or factor is O(1). */
@@ -33,6 +34,8 @@
 
 #include "cfd/backend.h"
 #include "cfd/grid.h"
+#include "cfd/parts.h"
+#include "cfd/rhs.h"
 #include "cfd_fixtures.h"
 #include "flaptrim/ns_io.h"
 
@@ -770,6 +773,89 @@ static void conform_sponge(int guard)
     conf_free(&c);
 }
 
+/* The penalized pointwise passes with one moving ellipsoid: with the
+ * masks χ, u_s of the part's box (filled by ft_ns_parts_update), the
+ * explicit penalty −(χ/C_η)(u − u_s) added to u × (ω + 2Ω); the exact
+ * increment δ = (1 − e^{−χτ/C_η})(u_s − u) into pen, with u + δ in the
+ * products; and relaxation_pass's δ from u alone. */
+static void conform_parts(int guard)
+{
+    conf c;
+    conf_make(&c, guard, 0);
+    ft_ns_solver *s = c.s;
+    const ft_ns_backend *be = s->be;
+    double *const *H = c.H;
+    ft_ns_ellipsoid e;
+    memset(&e, 0, sizeof e);
+    e.center[0] = 1.4, e.center[1] = 1.2, e.center[2] = 1.0;
+    e.semi_axes[0] = 0.6, e.semi_axes[1] = 0.4, e.semi_axes[2] = 0.3;
+    e.velocity[0] = 0.3, e.velocity[2] = -0.2;
+    e.omega[1] = 1.5;
+    e.smoothing = 0.3;
+    int id;
+    ft_error err;
+    assert_int_equal(ft_ns_add_ellipsoid(s, &e, &id, &err), FT_OK);
+    assert_int_equal(ft_ns_parts_update(s, 0.0, &err), FT_OK);
+    const ft_ns_part *p = &s->parts[id];
+    const double inv_eta = 1.0 / s->opt.c_eta, tau = 0.7 * s->opt.c_eta;
+    const double *f = s->opt.frame_rotation;
+    for (int mode = 0; mode < 3; mode++) { /* explicit, exact, relaxation */
+        for (int a = 0; a < 3; a++) {
+            fill(&c, s->work1[a], H[a], 200 + (uint64_t)a);
+            fill(&c, s->work2[a], H[3 + a], 210 + (uint64_t)a);
+            fill(&c, s->pen[a], H[6 + a], 220 + (uint64_t)a);
+        }
+        /* reference: δ (or the rate) on the box, zero elsewhere */
+        for (int a = 0; a < 3; a++)
+            memset(H[9 + a], 0, c.nd * sizeof(double));
+        long covered = 0;
+        for (int kb = 0; kb < p->box.count[2]; kb++)
+            for (int jb = 0; jb < p->box.count[1]; jb++)
+                for (int ib = 0; ib < p->box.count[0]; ib++) {
+                    size_t bi = ((size_t)kb * p->box.count[1] + jb) * p->box.count[0] + ib;
+                    size_t at = ((size_t)(p->box.lo[2] + kb - c.L->z0) * NY + p->box.lo[1] + jb) *
+                                    c.L->px +
+                                p->box.lo[0] + ib;
+                    const double chi = p->chi[bi];
+                    covered += chi > 0.0;
+                    for (int a = 0; a < 3; a++)
+                        H[9 + a][at] = mode == 0 ? -chi * inv_eta * (H[a][at] - p->us[a][bi])
+                                                 : (1.0 - exp(-chi * tau * inv_eta)) *
+                                                       (p->us[a][bi] - H[a][at]);
+                }
+        assert_true(covered > 10);
+        double umax[3], usum;
+        if (mode == 2)
+            be->relaxation_pass(s, tau);
+        else
+            be->nonlinear_pass(s, mode == 0 ? FT_NS_PEN_EXPLICIT : tau, umax, &usum);
+        for (size_t i = 0; i < c.nd; i++) {
+            double u[3];
+            for (int a = 0; a < 3; a++)
+                u[a] = H[a][i] + (mode == 1 ? H[9 + a][i] : 0.0);
+            const double q[3] = {H[3][i] + 2 * f[0], H[4][i] + 2 * f[1], H[5][i] + 2 * f[2]};
+            H[12][i] = u[1] * q[2] - u[2] * q[1] + (mode == 0 ? H[9][i] : 0.0);
+            H[13][i] = u[2] * q[0] - u[0] * q[2] + (mode == 0 ? H[10][i] : 0.0);
+            H[14][i] = u[0] * q[1] - u[1] * q[0] + (mode == 0 ? H[11][i] : 0.0);
+            for (int a = 0; a < 3; a++)
+                H[15 + a][i] = u[a];
+        }
+        for (int a = 0; a < 3; a++) {
+            if (mode == 2) {
+                CHECK("relaxation_pass δ", differ(&c, s->pen[a], H[9 + a], 1));
+                CHECK("relaxation_pass keeps u", differ(&c, s->work1[a], H[a], 1));
+                continue;
+            }
+            CHECK("nonlinear_pass penalized products", differ(&c, s->work2[a], H[12 + a], 1));
+            if (mode == 1) {
+                CHECK("nonlinear_pass δ", differ(&c, s->pen[a], H[9 + a], 1));
+                CHECK("nonlinear_pass u + δ", differ(&c, s->work1[a], H[15 + a], 1));
+            }
+        }
+    }
+    conf_free(&c);
+}
+
 static void test_kernels_conform(void **state)
 {
     (void)state;
@@ -777,6 +863,7 @@ static void test_kernels_conform(void **state)
         conform(guard);
         conform_step(guard);
         conform_sponge(guard);
+        conform_parts(guard);
         print_message("%s: every kernel conforms\n", guard ? "guard" : "cpu");
     }
 }
