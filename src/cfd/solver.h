@@ -11,10 +11,13 @@
  *   forces.c      part loads
  *   mask_ellipsoid.c  the ellipsoid/sphere mask provider
  *   diagnostics.c energy, dissipation, divergence, field output
+ *   backend.h     the table every field access goes through: backend_cpu.c
+ *                 (kernels_physical.c, kernels_spectral.c, kernels_ab2.c,
+ *                 kernels_rk3.c and the passes above), backend_guard.c for tests
  *
  * Fields: every vector field is three scalar fields of ft_real (cfd/real.h:
- * double, or float in the single-precision build) allocated by the FFT
- * layer, used in place: as real values in physical space or as complex
+ * double, or float in the single-precision build) allocated by the
+ * backend (backend.h), used in place and touched only through it: as real values in physical space or as complex
  * Fourier coefficients (fft.h gives both layouts).
  *   uhat   the state: Fourier coefficients of u, normalised (û = FFT(u)/N)
  *   nprev  E(Δt_{n−1}) N̂^{n−1}: the last right-hand side carried to t_n
@@ -39,6 +42,8 @@
 #include "flaptrim/ns.h"
 
 /* A registered solid part. */
+struct ft_ns_backend; /* cfd/backend.h */
+
 typedef struct {
     const ft_ns_part_type *type;
     void *ctx;
@@ -64,6 +69,8 @@ typedef struct {
 
 struct ft_ns_solver {
     ft_ns_options opt;   /* first: cfd/precision.c reads opt.precision    */
+    const struct ft_ns_backend *be; /* every access to a field (backend.h) */
+    void *be_state;      /* the backend's own (its open/close)             */
     ft_fft *fft;
     const ft_fft_layout *layout;
     ft_ns_grid grid;
