@@ -99,6 +99,12 @@ void ft_ns_cpu_ab2_update(const ft_ns_solver *s, double b10, double b11, int spl
                 np[c][m + 1] = e * nim[c];
                 uh[c][m] = w1[c][m] = ure[c];
                 uh[c][m + 1] = w1[c][m + 1] = uim[c];
+                /* the curl of the stored û: in single precision the
+                 * rounded value, as a restored or re-evaluated state
+                 * computes it (resumes stay bit for bit); in double the
+                 * same number */
+                ure[c] = uh[c][m];
+                uim[c] = uh[c][m + 1];
             }
             const double k[3] = {kx[i], ky[jy], kz_[kz]};
             ft_ns_curl_mode(k, ure, uim, ore, oim);

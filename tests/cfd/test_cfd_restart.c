@@ -75,10 +75,12 @@ static void tg3(void *ctx, const double x[3], double u[3])
 
 /* A box with a sponge, a free stream, a moving and turning ellipsoid and a
  * static sphere: every kind of state a step reads. */
-static ft_ns_solver *insect_like(int n, double nu, int nparts, int threads)
+static ft_ns_solver *insect_like_in(int n, double nu, int nparts, int threads,
+                                    ft_ns_precision precision)
 {
     ft_ns_options o;
     ft_ns_options_default(&o);
+    o.precision = precision;
     for (int a = 0; a < 3; a++)
         o.n[a] = n;
     o.nu = nu;
@@ -112,6 +114,11 @@ static ft_ns_solver *insect_like(int n, double nu, int nparts, int threads)
     if (ft_ns_set_velocity(s, tg3, &amp, &err) != FT_OK)
         fail_msg("%s", err.message);
     return s;
+}
+
+static ft_ns_solver *insect_like(int n, double nu, int nparts, int threads)
+{
+    return insect_like_in(n, nu, nparts, threads, FT_NS_PRECISION_DOUBLE);
 }
 
 /* Steps [from, to), the loads of every part after each. */
@@ -161,19 +168,24 @@ static double *velocity(ft_ns_solver *s, int n)
 
 /* Straight run A; run B computes the fields at step NSTEPS/4 and writes a
  * checkpoint at NSTEPS/2; C is a fresh solver restored from it. A, B and C
- * must agree bit for bit at every step (1 and 2 threads). */
-static void restart_bit_exact(int threads)
+ * must agree bit for bit at every step (1 and 2 threads; and in single
+ * precision, where the step's own ω̂ must be the curl of the stored float
+ * û, as a restored or re-evaluated state computes it). */
+static void restart_bit_exact_in(int threads, ft_ns_precision precision)
 {
     const int n = 32, half = NSTEPS / 2;
     static ft_ns_loads a[NSTEPS][NPARTS], b[NSTEPS][NPARTS], c[NSTEPS][NPARTS];
     char path[512];
-    scratch(path, sizeof path, threads == 1 ? "restart1.h5" : "restart2.h5");
+    scratch(path, sizeof path,
+            precision == FT_NS_PRECISION_SINGLE ? "restart_single.h5"
+            : threads == 1                      ? "restart1.h5"
+                                                : "restart2.h5");
     ft_error err;
 
-    ft_ns_solver *sa = insect_like(n, 0.02, NPARTS, threads);
+    ft_ns_solver *sa = insect_like_in(n, 0.02, NPARTS, threads, precision);
     run(sa, 0, NSTEPS, a);
 
-    ft_ns_solver *sb = insect_like(n, 0.02, NPARTS, threads);
+    ft_ns_solver *sb = insect_like_in(n, 0.02, NPARTS, threads, precision);
     run(sb, 0, NSTEPS / 4, b);
     size_t np = (size_t)n * n * n;
     double *f = malloc(9 * np * sizeof *f);
@@ -189,7 +201,7 @@ static void restart_bit_exact(int threads)
     ft_ns_get_stats(sb, &stb);
     ft_ns_destroy(&sb);
 
-    ft_ns_solver *sc = insect_like(n, 0.02, NPARTS, threads);
+    ft_ns_solver *sc = insect_like_in(n, 0.02, NPARTS, threads, precision);
     if (ft_ns_load_state(sc, path, 42, &err) != FT_OK)
         fail_msg("%s", err.message);
     ft_ns_stats stc;
@@ -226,8 +238,9 @@ static void restart_bit_exact(int threads)
 static void test_restart_bit_exact(void **state)
 {
     (void)state;
-    restart_bit_exact(1);
-    restart_bit_exact(2);
+    restart_bit_exact_in(1, FT_NS_PRECISION_DOUBLE);
+    restart_bit_exact_in(2, FT_NS_PRECISION_DOUBLE);
+    restart_bit_exact_in(1, FT_NS_PRECISION_SINGLE);
 }
 
 /* ---- refusals ------------------------------------------------------------ */
