@@ -80,7 +80,8 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
     ft_study_say(h, FT_STUDY_PROGRESS,
                  "cfd: the penalized plate leaks about %.2g %% of the wing speed at r2 (C_eta %.3g "
                  "T%s, plate %.3g R; w/U ~ C_eta U dC_p/2t, docs/theory.md 9)%s",
-                 100.0 * leak, r.c_eta, r.leak > 0.0 ? " from cfd.leak" : "", r.thickness > 0.0 ? r.thickness : r.mask_thickness * dx0, fine_note);
+                 100.0 * leak, r.c_eta, r.leak > 0.0 ? " from cfd.leak" : "",
+                 r.thickness > 0.0 ? r.thickness : r.mask_thickness * dx0, fine_note);
     if (leak > 0.02)
         ft_study_say(h, FT_STUDY_PROGRESS,
                      "cfd: warning: a leak above 2 %% lowers the lift by several %% "
