@@ -153,4 +153,22 @@ static inline void ft_ns_unmap3(const ft_ns_solver *s, ft_real *const f[3], ft_n
         s->be->unmap(s, f[c], mode);
 }
 
+/* out (unpadded local rows, [k][j][i], host doubles) ← sign · field
+ * (physical, padded) [+ out when add], through a READ map: how the host
+ * code (diagnostics, field output, the surface split) takes a field out. */
+static inline void ft_ns_rows_to_host(const ft_ns_solver *s, ft_real *field, double sign, int add,
+                                      double *out)
+{
+    const ft_fft_layout *L = s->layout;
+    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
+    for (int k = 0; k < L->nz_local; k++)
+        for (int j = 0; j < L->n[1]; j++) {
+            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
+            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
+            for (int i = 0; i < L->n[0]; i++)
+                dst[i] = add ? dst[i] + sign * src[i] : sign * src[i];
+        }
+    s->be->unmap(s, field, FT_NS_MAP_READ);
+}
+
 #endif

@@ -32,21 +32,6 @@ ft_status ft_ns_max_divergence(ft_ns_solver *s, double *div_max, ft_error *err)
     return FT_OK;
 }
 
-/* Copy the unpadded local rows of physical field f into out (host). */
-static void copy_out(const ft_ns_solver *s, ft_real *field, double *out)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
-    for (int k = 0; k < L->nz_local; k++)
-        for (int j = 0; j < L->n[1]; j++) {
-            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
-            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
-            for (int i = 0; i < L->n[0]; i++)
-                dst[i] = src[i];
-        }
-    s->be->unmap(s, field, FT_NS_MAP_READ);
-}
-
 ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const vort[3],
                              ft_error *err)
 {
@@ -59,10 +44,10 @@ ft_status ft_ns_get_velocity(ft_ns_solver *s, double *const u[3], double *const 
         s->be->curl_hat(s, s->uhat, s->work2, NULL);
     for (int c = 0; c < 3; c++) {
         s->be->backward(s, s->work1[c], ft_ns_polar(c));
-        copy_out(s, s->work1[c], u[c]);
+        ft_ns_rows_to_host(s, s->work1[c], 1.0, 0, u[c]);
         if (vort) {
             s->be->backward(s, s->work2[c], ft_ns_axial(c));
-            copy_out(s, s->work2[c], vort[c]);
+            ft_ns_rows_to_host(s, s->work2[c], 1.0, 0, vort[c]);
         }
     }
     return FT_OK;

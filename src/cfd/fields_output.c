@@ -25,22 +25,6 @@
 
 /* ---- derived fields in solver units ------------------------------------- */
 
-/* Copy the unpadded local rows of physical field `field` into out, on
- * the host. */
-static void copy_rows(const ft_ns_solver *s, ft_real *field, double *out)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
-    for (int k = 0; k < L->nz_local; k++)
-        for (int j = 0; j < L->n[1]; j++) {
-            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
-            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
-            for (int i = 0; i < L->n[0]; i++)
-                dst[i] = src[i];
-        }
-    s->be->unmap(s, field, FT_NS_MAP_READ);
-}
-
 /* out ← i kd_axis û_comp: the Fourier coefficients of ∂u_comp/∂x_axis. */
 static void gradient_hat(const ft_ns_solver *s, int comp, int axis, ft_real *out)
 {
@@ -147,7 +131,7 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
             return st;
         s->be->pressure_hat(s, s->work1[0]);
         s->be->backward(s, s->work1[0], FT_FFT_EVEN);
-        copy_rows(s, s->work1[0], out->pressure);
+        ft_ns_rows_to_host(s, s->work1[0], 1.0, 0, out->pressure);
     } else if (out->mask) {
         st = ft_fft_agree(s->fft, ft_ns_parts_update(s, s->t, err), err);
         if (st != FT_OK)
@@ -168,11 +152,11 @@ ft_status ft_ns_compute_fields(ft_ns_solver *s, const ft_ns_fields *out, ft_erro
         for (int c = 0; c < 3; c++) {
             s->be->backward(s, s->work1[c], FT_FFT_EVEN);
             if (out->u[c])
-                copy_rows(s, s->work1[c], out->u[c]);
+                ft_ns_rows_to_host(s, s->work1[c], 1.0, 0, out->u[c]);
             if (need_w) {
                 s->be->backward(s, s->work2[c], FT_FFT_EVEN);
                 if (out->vorticity[c])
-                    copy_rows(s, s->work2[c], out->vorticity[c]);
+                    ft_ns_rows_to_host(s, s->work2[c], 1.0, 0, out->vorticity[c]);
             }
         }
         if (out->pressure) {

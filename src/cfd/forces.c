@@ -22,13 +22,11 @@ enum {
 
 /* Sums of one z-plane kb of the part's box into out[ACC_COUNT], moments
  * about x0; rows weighted by the mirror weight (grid.h) when `mirror`. u:
- * the velocity on the part's box (gathered: the box's layout) or on the
- * grid (a mapped field). */
+ * the velocity on the part's box, in the box's layout (gather_box). */
 static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
-                            int gathered, int want_loads, double pen_dt, int kb,
-                            const double x0[3], int mirror, double out[ACC_COUNT])
+                            int want_loads, double pen_dt, int kb, const double x0[3], int mirror,
+                            double out[ACC_COUNT])
 {
-    const ft_fft_layout *L = s->layout;
     const double inv_eta = 1.0 / s->opt.c_eta;
     const double rate = pen_dt * inv_eta, inv_dt = pen_dt > 0.0 ? 1.0 / pen_dt : 0.0;
     const double *dx = s->grid.dx;
@@ -38,9 +36,6 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real 
     for (int jb = 0; jb < cy; jb++) {
         double a[ACC_COUNT] = {0};
         size_t brow = ((size_t)kb * cy + jb) * cx;
-        size_t grow = gathered ? brow
-                               : ((size_t)(lo[2] + kb - L->z0) * L->n[1] + (lo[1] + jb)) * L->px +
-                                     lo[0];
         const double y = (lo[1] + jb) * dx[1], z = (lo[2] + kb) * dx[2];
         for (int ib = 0; ib < cx; ib++) {
             double chi = p->chi[brow + ib];
@@ -63,8 +58,8 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real 
                 continue;
             /* explicit rate χ/C_η, or what the exact step removes per Δt */
             const double c = pen_dt > 0.0 ? ft_ns_split_removed(chi * rate) * inv_dt : chi * inv_eta;
-            const double f[3] = {c * (u[0][grow + ib] - vs[0]), c * (u[1][grow + ib] - vs[1]),
-                                 c * (u[2][grow + ib] - vs[2])};
+            const double f[3] = {c * (u[0][brow + ib] - vs[0]), c * (u[1][brow + ib] - vs[1]),
+                                 c * (u[2][brow + ib] - vs[2])};
             const double r[3] = {x - x0[0], y - x0[1], z - x0[2]};
             a[ACC_F + 0] += f[0];
             a[ACC_F + 1] += f[1];
@@ -85,7 +80,7 @@ static void plane_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real 
  * the order they finish). Falls back to one thread's order if the partial
  * array cannot be allocated. */
 static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *const u[3],
-                          int gathered, int want_loads, double pen_dt, double acc[ACC_COUNT])
+                          int want_loads, double pen_dt, double acc[ACC_COUNT])
 {
     const int cz = p->box.count[2];
     /* a part on the mirror plane: moments about x0's foot on the plane
@@ -98,7 +93,7 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *c
     if (part) {
         FT_OMP(parallel for schedule(static) num_threads(s->opt.threads))
         for (int kb = 0; kb < cz; kb++)
-            plane_integrals(s, p, u, gathered, want_loads, pen_dt, kb, x0, mirror,
+            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror,
                             part + (size_t)kb * ACC_COUNT);
         for (int kb = 0; kb < cz; kb++)
             for (int i = 0; i < ACC_COUNT; i++)
@@ -107,7 +102,7 @@ static void box_integrals(const ft_ns_solver *s, const ft_ns_part *p, ft_real *c
     } else {
         double a[ACC_COUNT];
         for (int kb = 0; kb < cz; kb++) {
-            plane_integrals(s, p, u, gathered, want_loads, pen_dt, kb, x0, mirror, a);
+            plane_integrals(s, p, u, want_loads, pen_dt, kb, x0, mirror, a);
             for (int i = 0; i < ACC_COUNT; i++)
                 total[i] += a[i];
         }
@@ -170,25 +165,16 @@ static int derivative_weights(const ft_ns_part *p, double w[3])
     return 0;
 }
 
-/* The box integrals of part p from the physical velocity `field`: on the
- * part's box gathered by the backend (a few points cross to the host), or,
- * when the box buffer cannot be allocated, on the whole mapped field. */
+/* The box integrals of part p from the physical velocity `field`,
+ * gathered by the backend on the part's box into its own buffer (a few
+ * points cross to the host). */
 static void part_integrals(ft_ns_solver *s, const ft_ns_part *p, ft_real *const field[3],
                            int want_loads, double pen_dt, double acc[ACC_COUNT])
 {
     const size_t n = (size_t)p->box.count[0] * p->box.count[1] * p->box.count[2];
-    ft_real *box = malloc(3 * (n > 0 ? n : 1) * sizeof *box);
-    if (box) {
-        ft_real *const u[3] = {box, box + n, box + 2 * n};
-        s->be->gather_box(s, field, &p->box, u);
-        box_integrals(s, p, u, 1, want_loads, pen_dt, acc);
-        free(box);
-        return;
-    }
-    ft_real *u[3];
-    ft_ns_map3(s, field, FT_NS_MAP_READ, u);
-    box_integrals(s, p, u, 0, want_loads, pen_dt, acc);
-    ft_ns_unmap3(s, field, FT_NS_MAP_READ);
+    ft_real *const u[3] = {p->gather, p->gather + n, p->gather + 2 * n};
+    s->be->gather_box(s, field, &p->box, u);
+    box_integrals(s, p, u, want_loads, pen_dt, acc);
 }
 
 void ft_ns_forces_compute(ft_ns_solver *s, double t, ft_real *const field[3], int want_loads,

@@ -14,6 +14,22 @@ static const char *part_name(const ft_ns_part *p)
 }
 
 /* ft_ns_add_part on this rank alone. */
+/* Bytes a part of `capacity` box points holds: χ, u_s (double) and the
+ * loads' gathered velocity (3 ft_real per point). */
+static size_t part_bytes(size_t capacity)
+{
+    return capacity * (4 * sizeof(double) + 3 * sizeof(ft_real));
+}
+
+/* Free a part's arrays (any may be NULL). */
+static void free_arrays(ft_ns_part *p)
+{
+    free(p->chi);
+    for (int c = 0; c < 3; c++)
+        free(p->us[c]);
+    free(p->gather);
+}
+
 static ft_status add_part_here(ft_ns_solver *s, const ft_ns_part_type *type, void *ctx,
                                const double max_extent[3], ft_error *err)
 {
@@ -38,7 +54,7 @@ static ft_status add_part_here(ft_ns_solver *s, const ft_ns_part_type *type, voi
             cap[a] = s->layout->nz_local;
         capacity *= (size_t)cap[a];
     }
-    size_t bytes = 4 * capacity * sizeof(double);
+    size_t bytes = part_bytes(capacity);
     if (s->opt.memory_limit > 0 && s->bytes + bytes > s->opt.memory_limit) {
         st = ft_error_set(err, FT_ENOMEM,
                           "cfd: part '%s' needs %.1f MiB more, over the limit of %.1f MiB",
@@ -61,10 +77,9 @@ static ft_status add_part_here(ft_ns_solver *s, const ft_ns_part_type *type, voi
     p->chi = malloc(capacity * sizeof(double));
     for (int c = 0; c < 3; c++)
         p->us[c] = malloc(capacity * sizeof(double));
-    if (!p->chi || !p->us[0] || !p->us[1] || !p->us[2]) {
-        free(p->chi);
-        for (int c = 0; c < 3; c++)
-            free(p->us[c]);
+    p->gather = malloc(3 * capacity * sizeof(ft_real));
+    if (!p->chi || !p->us[0] || !p->us[1] || !p->us[2] || !p->gather) {
+        free_arrays(p);
         st = ft_error_set(err, FT_ENOMEM, "cfd: out of memory for part '%s' (%.1f MiB)",
                           type->name ? type->name : "unnamed", bytes / 1048576.0);
         goto fail;
@@ -72,9 +87,7 @@ static ft_status add_part_here(ft_ns_solver *s, const ft_ns_part_type *type, voi
     /* Default moment point: the centre of the part's box at t0. */
     double lo[3], hi[3];
     if ((st = type->bounds(ctx, s->t, lo, hi, err)) != FT_OK) {
-        free(p->chi);
-        for (int c = 0; c < 3; c++)
-            free(p->us[c]);
+        free_arrays(p);
         goto fail;
     }
     for (int a = 0; a < 3; a++)
@@ -95,9 +108,7 @@ static void part_release(ft_ns_part *p)
 {
     if (p->type->destroy)
         p->type->destroy(p->ctx);
-    free(p->chi);
-    for (int c = 0; c < 3; c++)
-        free(p->us[c]);
+    free_arrays(p);
 }
 
 /* Collective: a part the memory limit or an allocation refuses on one
@@ -109,7 +120,7 @@ ft_status ft_ns_add_part(ft_ns_solver *s, const ft_ns_part_type *type, void *ctx
     ft_status st = ft_fft_agree(s->fft, here, err);
     if (st != FT_OK && here == FT_OK) {
         ft_ns_part *p = &s->parts[--s->nparts];
-        s->bytes -= 4 * p->capacity * sizeof(double);
+        s->bytes -= part_bytes(p->capacity);
         part_release(p);
     }
     if (st == FT_OK && part_id)

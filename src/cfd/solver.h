@@ -51,6 +51,8 @@ typedef struct {
     size_t capacity;     /* cap[0] cap[1] cap[2]                           */
     double *chi;         /* χ on the box, [(k cy + j) cx + i]              */
     double *us[3];       /* u_s on the box                                 */
+    ft_real *gather;     /* 3 capacity: the physical u on the box, gathered
+                            by the backend for the loads (forces.c)       */
     ft_ns_box box;       /* this rank's part of the box (global indices)   */
     int empty;           /* box misses this rank's slab                    */
     int filled;          /* a static part's arrays are valid               */

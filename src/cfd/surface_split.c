@@ -71,22 +71,6 @@
 #include "flaptrim/cfd_masks.h"
 #include "flaptrim/ns_io.h"
 
-/* out (unpadded local layout) ← sign · field (physical, padded) [+ out
- * when add], on the host. */
-static void store_rows(const ft_ns_solver *s, ft_real *field, double sign, int add, double *out)
-{
-    const ft_fft_layout *L = s->layout;
-    const ft_real *f = s->be->map(s, field, FT_NS_MAP_READ);
-    for (int k = 0; k < L->nz_local; k++)
-        for (int j = 0; j < L->n[1]; j++) {
-            const ft_real *src = f + ((size_t)k * L->n[1] + j) * L->px;
-            double *dst = out + ((size_t)k * L->n[1] + j) * L->n[0];
-            for (int i = 0; i < L->n[0]; i++)
-                dst[i] = add ? dst[i] + sign * src[i] : sign * src[i];
-        }
-    s->be->unmap(s, field, FT_NS_MAP_READ);
-}
-
 ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
                               double *const viscous[3], ft_error *err)
 {
@@ -110,7 +94,7 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
     for (int a = 0; a < 3; a++) {
         be->derivative_hat(s, w1[0], a, 1.0, w2[a]);
         be->backward(s, w2[a], ft_ns_polar(a)); /* ∂_a Π */
-        store_rows(s, w2[a], -1.0, 0, pressure[a]);
+        ft_ns_rows_to_host(s, w2[a], -1.0, 0, pressure[a]);
     }
     /* 2. + ∇(|u|²/2): u on the grid, e = |u|²/2 (on the host), ê = FFT(e)/N. */
     for (int c = 0; c < 3; c++) {
@@ -135,13 +119,13 @@ ft_status ft_ns_split_density(ft_ns_solver *s, double *const pressure[3],
     for (int a = 0; a < 3; a++) {
         be->derivative_hat(s, w2[0], a, s->inv_points, w1[a]);
         be->backward(s, w1[a], ft_ns_polar(a));
-        store_rows(s, w1[a], 1.0, 1, pressure[a]);
+        ft_ns_rows_to_host(s, w1[a], 1.0, 1, pressure[a]);
     }
     /* 3. f_v = ν ∇²u. */
     for (int c = 0; c < 3; c++) {
         be->laplacian_hat(s, s->uhat[c], w1[c]);
         be->backward(s, w1[c], ft_ns_polar(c));
-        store_rows(s, w1[c], 1.0, 0, viscous[c]);
+        ft_ns_rows_to_host(s, w1[c], 1.0, 0, viscous[c]);
     }
     return FT_OK;
 }
