@@ -126,11 +126,18 @@ static inline void cfd_probe_attach(ft_cfd_options *o, cfd_probe *p)
     o->stop_ctx = p;
 }
 
-/* The CFD model's defaults on an n³ grid, min_cycles to max_cycles cycles. */
+/* The CFD model's defaults on an n³ grid, min_cycles to max_cycles cycles,
+ * with the leaky explicit plate these tests were sized on (C_η 0.002 T as
+ * given, ab2): they test the model's mechanics, and the default leak-set
+ * C_η with rk3_split costs ~6× a cycle (its own tests: test_cfd_domain,
+ * test_cfd_scheme, cli_cfd_basic). */
 static inline ft_cfd_options cfd_options(int n, int min_cycles, int max_cycles)
 {
     ft_cfd_options o;
     ft_cfd_options_default(&o);
+    o.leak = 0.0;
+    o.c_eta = 0.002;
+    o.scheme = FT_NS_SCHEME_AB2;
     o.n[0] = o.n[1] = o.n[2] = n;
     o.box[0] = o.box[1] = o.box[2] = 3.5; /* the solver tests' box, given */
     o.min_cycles = min_cycles;

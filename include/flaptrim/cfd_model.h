@@ -86,12 +86,14 @@ typedef struct {
                               centre of a given one                            */
     double points_per_chord; /* c̄/Δx of an automatic grid (default 6.5)       */
     double clearance;      /* swept volume to sponge [R] (default 1.5)          */
-    double c_eta;          /* penalization constant [1/f] (default 2e-3)        */
-    double leak;           /* > 0: C_eta from the plate's leak at each grid
-                              (ft_cfd_apply_leak, flaptrim/cfd_domain.h),
-                              overriding c_eta; 0 (default): c_eta as given */
+    double c_eta;          /* penalization constant [1/f] (2e-3), used as
+                              given only when leak = 0                      */
+    double leak;           /* > 0 (default 0.01): C_eta from the plate's leak
+                              at each grid (ft_cfd_apply_leak,
+                              flaptrim/cfd_domain.h), overriding c_eta;
+                              0: c_eta as given                             */
     double cfl;            /* (default 0.2)                                     */
-    ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default AB2)   */
+    ft_ns_scheme scheme;   /* time scheme (ft_ns_options.scheme; default RK3_SPLIT) */
     ft_ns_precision precision; /* fields and FFTs (ft_ns_options.precision;
                               default DOUBLE)                                  */
     ft_cfd_symmetry symmetry; /* half box when symmetric (default AUTO)         */
@@ -240,6 +242,11 @@ typedef struct {
     double origin[3], clearance[3][2], min_clearance, image_gap[3];
     int half_box;              /* solved on the half box (symmetry)       */
     ft_ns_precision precision; /* of the solver's fields ([cfd] precision) */
+    /* the set-up a load is a result of (docs/validation.md): the C_η run
+     * (from leak when opt.leak > 0) and the leak it gives
+     * (ft_cfd_leak_estimate), the scheme, the sponge [R] and its constant */
+    double c_eta, leak, sponge, c_sponge;
+    ft_ns_scheme scheme;
     char symmetry[320];        /* which box and why, for the user         */
     ft_ns_grid_info grid;
     ft_ns_stats stats;

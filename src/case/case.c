@@ -490,6 +490,15 @@ static ft_status apply_entries(const reader *r, ft_case *c, ft_error *err)
     return FT_OK;
 }
 
+/* cfd.leak (default 0.01) sets C_eta unless C_eta is given: a case that
+ * gives cfd.c_eta and leaves cfd.leak at its default runs the C_eta it
+ * gave. Giving both with leak > 0 is refused by ft_case_check. */
+static void given_c_eta_turns_off_leak(ft_case *c)
+{
+    if (ft_case_key_origin(c, "cfd.c_eta") != 0 && ft_case_key_origin(c, "cfd.leak") == 0)
+        c->cfd.leak = 0.0;
+}
+
 /* "section.key=value" into `c` (unchecked across keys), from --set or, when
  * `file` is given, from that file at `where`. */
 static ft_status apply_assignment_from(ft_case *c, const char *assignment, const char *file,
@@ -522,6 +531,7 @@ static ft_status apply_assignment_from(ft_case *c, const char *assignment, const
     if (st != FT_OK)
         return ft_case_report(err, &o, st, fk, "%s", why);
     ft_case_note_origin(c, k, wings, file ? FT_FROM_OTHER : FT_FROM_SET);
+    given_c_eta_turns_off_leak(c);
     return FT_OK;
 }
 
@@ -567,6 +577,8 @@ ft_status ft_case_load(const char *path, const char *const *overrides, int n_ove
     ft_case_default(tmp);
     snprintf(tmp->source, sizeof tmp->source, "%s", path);
     st = apply_entries(r, tmp, err);
+    if (st == FT_OK)
+        given_c_eta_turns_off_leak(tmp);
     for (int i = 0; st == FT_OK && i < n_overrides; i++)
         st = apply_assignment(tmp, overrides[i], err);
     if (st == FT_OK)

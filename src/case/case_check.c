@@ -25,24 +25,6 @@ enum { SECTION_CAP = FT_CASE_SECTION_CAP, KEY_CAP = FT_CASE_KEY_CAP };
  * "a|b|...": the keys the check involves, the one to blame first; the first
  * of them that was set (rather than left at its default) is named. */
 
-/* The origin slot of "section.key" (0 when unset or unknown). */
-static int origin_of(const ft_case *c, const char *section_key)
-{
-    char section[SECTION_CAP], key[KEY_CAP + 1];
-    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key,
-                            sizeof key))
-        return 0;
-    const ft_case_key *k = ft_case_key_find(section, key);
-    if (!k)
-        return 0;
-    ptrdiff_t i = k - ft_case_keys_at(0);
-    if (i < 0 || i >= FT_CASE_KEYS_CAP)
-        return 0;
-    int slot = ft_case_origin_slot(ft_case_section_wings(section));
-    int line = c->origin.line[i][slot];
-    return line != 0 || slot == 0 ? line : c->origin.line[i][0];
-}
-
 static ft_status blame_text(ft_error *err, const ft_case *c, ft_status code, const char *keys,
                             const char *body)
 {
@@ -59,7 +41,7 @@ static ft_status blame_text(ft_error *err, const ft_case *c, ft_status code, con
             snprintf(one, sizeof one, "%.*s", (int)(n < sizeof one ? n : sizeof one - 1), p);
             if (!first[0])
                 snprintf(first, sizeof first, "%s", one);
-            int at = origin_of(c, one);
+            int at = ft_case_key_origin(c, one);
             if ((pass == 0 && at == FT_FROM_SET) || (pass == 1 && at == FT_FROM_OTHER) ||
                 (pass == 2 && at > 0)) {
                 snprintf(key, sizeof key, "%s", one);
@@ -316,6 +298,12 @@ ft_status ft_case_check(const ft_case *c, ft_error *err)
                            "%s = %d: a grid needs at least 8 points (0: from "
                            "cfd.points_per_chord)",
                            n_key[a], c->cfd.n[a]);
+    if (c->cfd.leak > 0.0 && ft_case_key_origin(c, "cfd.c_eta") != 0 &&
+        ft_case_key_origin(c, "cfd.leak") != 0)
+        return ft_case_blame(c, FT_ERANGE, "cfd.c_eta|cfd.leak", err,
+                             "cfd.c_eta and cfd.leak = %g are both given, and a leak > 0 sets "
+                             "C_eta at each grid: give one (cfd.leak = 0 runs the c_eta given)",
+                             c->cfd.leak);
     st = check_external(c, err);
     if (st != FT_OK)
         return st;

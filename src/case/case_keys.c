@@ -395,16 +395,17 @@ static const ft_case_key table[] = {
           "Half-width of the smoothed edge of the wing and body masks, in grid spacings."),
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.mask_smoothing), RANGE(0.0, 4.0, FT_LO_OPEN)},
     {INFO("cfd", "c_eta", "-", "1e-3", "0.002", "(0, 1]",
-          "Penalization constant C_eta in flapping periods (smaller is stiffer)."),
+          "Penalization constant C_eta in flapping periods (smaller is stiffer); used when "
+          "leak = 0, and giving it without leak sets leak = 0."),
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.c_eta), RANGE(0.0, 1.0, FT_LO_OPEN)},
-    {INFO("cfd", "leak", "-", "0.01", "0", "[0, 0.5]",
+    {INFO("cfd", "leak", "-", "0.005", "0.01", "[0, 0.5]",
           "> 0: C_eta at each grid such that the wing plate leaks this fraction of the wing "
           "speed at r2 (w/U ~ C_eta U dC_p/2t, docs/theory.md 9), overriding c_eta; finer "
-          "levels follow eta_rule from the coarsest. 0: c_eta as given."),
+          "levels follow eta_rule from the coarsest. 0: c_eta as given. Not with c_eta."),
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.leak), RANGE(0.0, 0.5, 0)},
     {INFO("cfd", "cfl", "-", "0.1", "0.2", "(0, 1]", "CFL number of the time step."),
      NUMBER(FT_DIM_NONE), CASE_FIELD(cfd.cfl), RANGE(0.0, 1.0, FT_LO_OPEN)},
-    {INFO("cfd", "scheme", "", "ab2_split", "ab2", "ab2|ab2_split|rk3_split",
+    {INFO("cfd", "scheme", "", "ab2", "rk3_split", "ab2|ab2_split|rk3_split",
           "Time scheme: ab2 keeps the penalization explicit (dt <= 0.9 c_eta); ab2_split "
           "integrates it exactly, so dt is set by the CFL alone (first order); rk3_split "
           "splits it symmetrically around an RK3 step (second order, stable to CFL 0.6; "

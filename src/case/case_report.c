@@ -50,6 +50,23 @@ void ft_case_note_origin(ft_case *c, const ft_case_key *k, int wings, int line)
         c->origin.line[i][ft_case_origin_slot(wings)] = line;
 }
 
+int ft_case_key_origin(const ft_case *c, const char *section_key)
+{
+    char section[FT_CASE_SECTION_CAP], key[FT_CASE_KEY_CAP + 1];
+    if (!ft_case_split_name(section_key, strlen(section_key), section, sizeof section, key,
+                            sizeof key))
+        return 0;
+    const ft_case_key *k = ft_case_key_find(section, key);
+    if (!k)
+        return 0;
+    ptrdiff_t i = k - ft_case_keys_at(0);
+    if (i < 0 || i >= FT_CASE_KEYS_CAP)
+        return 0;
+    int slot = ft_case_origin_slot(ft_case_section_wings(section));
+    int line = c->origin.line[i][slot];
+    return line != 0 || slot == 0 ? line : c->origin.line[i][0];
+}
+
 /* "section.key" for err->key. */
 void ft_case_full_key(char *buf, size_t cap, const char *section, const char *key)
 {

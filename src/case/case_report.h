@@ -54,6 +54,10 @@ ft_status ft_case_unknown_key(ft_error *err, const ft_case_where *o, const char 
 int ft_case_origin_slot(int wings);
 void ft_case_note_origin(ft_case *c, const ft_case_key *k, int wings, int line);
 
+/* Where "section.key" was set: a line, FT_FROM_SET, FT_FROM_OTHER, or 0
+ * when it keeps its default (or is unknown). */
+int ft_case_key_origin(const ft_case *c, const char *section_key);
+
 /* "section.key" into buf (for err->key). */
 void ft_case_full_key(char *buf, size_t cap, const char *section, const char *key);
 

@@ -713,6 +713,12 @@ static ft_status cfd_evaluate(void *state, const ft_aero_input *in, ft_cycle_loa
     ft_cfd_solver_options(&q->opt, in, &so);
     so.mirror_y = q->half_box;
     q->run.precision = so.precision;
+    q->run.c_eta = q->opt.c_eta;
+    q->run.leak = ft_cfd_leak_estimate(&q->opt, in->vehicle, in->kinematics, in->flight->speed,
+                                       NULL);
+    q->run.scheme = q->opt.scheme;
+    q->run.sponge = q->opt.sponge;
+    q->run.c_sponge = q->opt.c_sponge;
     ft_ns_solver *s = NULL;
     run_control rc;
     memset(&rc, 0, sizeof rc);

@@ -244,6 +244,14 @@ static cJSON *run_json(const ft_cfd_run *run)
     cJSON_AddNumberToObject(o, "ranks", run->grid.ranks);
     cJSON_AddBoolToObject(o, "half_box", run->half_box);
     cJSON_AddStringToObject(o, "precision", ft_ns_precision_name(run->precision));
+    cJSON *b = cJSON_AddArrayToObject(o, "box_R");
+    for (int k = 0; k < 3; k++)
+        cJSON_AddItemToArray(b, cJSON_CreateNumber(run->grid.length[k]));
+    cJSON_AddNumberToObject(o, "sponge_R", run->sponge);
+    cJSON_AddNumberToObject(o, "c_sponge_T", run->c_sponge);
+    cJSON_AddNumberToObject(o, "c_eta_T", run->c_eta);
+    cJSON_AddNumberToObject(o, "leak", run->leak);
+    cJSON_AddStringToObject(o, "scheme", ft_ns_scheme_name(run->scheme));
     cJSON_AddNumberToObject(o, "wall_time_s", run->wall_seconds);
     cJSON_AddNumberToObject(o, "fft_time_s", run->stats.fft_seconds);
     return o;

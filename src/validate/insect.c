@@ -172,6 +172,11 @@ ft_status ft_validate_insect(const ft_validate_options *o, ft_validate_insect_re
 
     ft_cfd_options co = c.cfd;
     co.n[0] = co.n[1] = co.n[2] = p.n;
+    /* the set-up the bands were measured with: the case's c_eta (0.002 T
+     * by default) as given, not the default cfd.leak, and the explicit ab2
+     * (docs/validation.md case 5) */
+    co.leak = 0.0;
+    co.scheme = FT_NS_SCHEME_AB2;
     co.c_eta *= o->c_eta_scale;
     /* the 3.5 R cube the dissertation-like runs and the bands above were
      * measured in (the automatic box is 4.4 x 5.4 x 3.3 R and lowers the

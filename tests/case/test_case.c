@@ -696,6 +696,48 @@ static void test_set_and_get(void **state)
     assert_non_null(strstr(err.message, "(0, 10 kg]"));
 }
 
+/* cfd.leak (default 0.01) sets C_eta unless C_eta is given: a c_eta from
+ * the file or --set turns the default leak off; both given is refused at
+ * the place that gave c_eta (or a --set of either); leak = 0 with c_eta is
+ * fine. */
+static void test_c_eta_turns_off_leak(void **state)
+{
+    (void)state;
+    ft_case c;
+    ft_error err;
+    ft_case_default(&c);
+    assert_true(c.cfd.leak == 0.01 && c.cfd.scheme == FT_NS_SCHEME_RK3_SPLIT);
+    char path[512];
+    snprintf(path, sizeof path, "%s/test_case_c_eta.ini", FT_BINARY_DIR);
+    write_file(path, "[cfd]\nc_eta = 0.003\n");
+    if (load(path, NULL, 0, &c, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    assert_true(c.cfd.leak == 0.0 && c.cfd.c_eta == 0.003);
+    const char *leak[] = {"cfd.leak=0.02"};
+    assert_int_equal(load(path, leak, 1, &c, &err), FT_ERANGE);
+    assert_string_equal(err.file, "--set");
+    assert_non_null(strstr(err.message, "cfd.c_eta and cfd.leak"));
+    const char *off[] = {"cfd.leak=0"};
+    if (load(path, off, 1, &c, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    write_file(path, "[cfd]\nleak = 0.02\n");
+    if (load(path, NULL, 0, &c, &err) != FT_OK)
+        fail_msg("%s", err.message);
+    assert_true(c.cfd.leak == 0.02);
+    const char *ce[] = {"cfd.c_eta=0.001"};
+    assert_int_equal(load(path, ce, 1, &c, &err), FT_ERANGE);
+    write_file(path, "[cfd]\nleak = 0.02\nc_eta = 0.001\n");
+    assert_int_equal(load(path, NULL, 0, &c, &err), FT_ERANGE);
+    assert_int_equal(err.line, 3);
+    /* ft_case_set (sweeps, optimisation) follows the same rule */
+    ft_case_default(&c);
+    assert_int_equal(ft_case_set(&c, "cfd.c_eta=0.004", &err), FT_OK);
+    assert_true(c.cfd.leak == 0.0 && c.cfd.c_eta == 0.004);
+    assert_int_equal(ft_case_set(&c, "cfd.leak=0.01", &err), FT_ERANGE);
+    assert_true(c.cfd.leak == 0.0); /* a refused set leaves the case alone */
+    remove(path);
+}
+
 static void test_trim_variables_and_lists(void **state)
 {
     (void)state;
@@ -782,6 +824,7 @@ int main(void)
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_set_errors),
         cmocka_unit_test(test_set_and_get),
+        cmocka_unit_test(test_c_eta_turns_off_leak),
         cmocka_unit_test(test_trim_variables_and_lists),
         cmocka_unit_test(test_suggest),
     };

@@ -7,7 +7,7 @@
 . "$(dirname "$0")/lib.bash"
 D="$SRC/tests/data/bad"
 printf '[wing]\nlength = 3 mm\n' >"$TMP/good.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 -q)
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 -q)
 n=0
 # refused NAME LINE KEY OUT CMD...: exit 2, the message names NAME[:LINE] and KEY, OUT not made
 refused() {

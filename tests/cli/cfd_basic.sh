@@ -15,6 +15,22 @@ for k in '"steps"' '"cycles"' '"periodic"' '"wall_time_s"' '"mean"' '"lift_to_po
 done
 grep -q '"phi_max_deg":	52.5' "$TMP/cfd/summary.json" || fail "the trimmed kinematics were not used"
 [ "$(wc -l <"$TMP/cfd/cycles.csv")" -eq 2 ] || fail "cycles.csv rows"
+# the set-up a load is a result of, and the defaults: C_eta from a 1 % leak
+# (the estimate solved for C_eta gives back 0.01 to round-off), rk3_split
+python3 - "$TMP/cfd/summary.json" 0.01 rk3_split <<'PY' || fail "defaults in summary.json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["leak"] - float(sys.argv[2])) < 1e-12, d["leak"]
+assert d["scheme"] == sys.argv[3], d["scheme"]
+assert d["c_eta_T"] > 0 and d["sponge_R"] == 0.3 and len(d["box_R"]) == 3, d
+PY
+# a given c_eta is run as given (the leak then follows from it) ...
+expect_status 0 "$FT" cfd "$ex" -o "$TMP/ce" "${tiny[@]}" --set cfd.c_eta=0.003 --set cfd.scheme=ab2
+grep -q '"c_eta_T":	0.003,' "$TMP/ce/summary.json" || fail "the given c_eta was not run"
+# ... and giving it with a leak is refused, naming both, before any output
+expect_status 2 "$FT" cfd "$ex" -o "$TMP/both" "${tiny[@]}" --set cfd.leak=0.02 --set cfd.c_eta=0.003
+expect_err "cfd.c_eta and cfd.leak"
+[ ! -e "$TMP/both" ] || fail "output written for a refused case"
 # a trim that failed is not a trim to run
 expect_status 3 "$FT" trim "$ex" -o "$TMP/fail" --set "flight.speed=2 m/s" --set output.plots=no
 expect_status 2 "$FT" cfd "$ex" -o "$TMP/cfd2" --kinematics "$TMP/fail/trim.json" "${tiny[@]}"

@@ -10,7 +10,7 @@ if [ -z "${FT_MPIEXEC:-}" ] || [ ! -x "$FT_MPIEXEC" ]; then
     exit 77
 fi
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1
       --set output.plots=no)
 
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/one" "${tiny[@]}"
@@ -101,7 +101,7 @@ fi
 # trim exists within the normal limits, so they are opened and the run
 # stops unconverged, exit 3: the comparison is of the outputs; c/dx = 2 on
 # the automatic grid, 27 x 32 x 20 points)
-cpl=(--set cfd.points_per_chord=2 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no
+cpl=("${leaky[@]}" --set cfd.points_per_chord=2 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no
      --set coupling.max_iterations=2 --set "trim.phi_sum_limit=180 deg" --set "trim.beta_limit=89 deg")
 expect_status 3 "$FT" couple "$ex" -o "$TMP/c1" "${cpl[@]}"
 expect_status 3 "$FT_MPIEXEC" -n 2 "$FT" couple "$ex" -o "$TMP/c2" "${cpl[@]}"

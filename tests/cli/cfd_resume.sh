@@ -7,7 +7,7 @@
 # SIGINT stops a run with a checkpoint and exit status 4.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=2
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=2
       --set cfd.field_phases=0.5 --set output.plots=no -q)
 
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/whole" "${tiny[@]}"

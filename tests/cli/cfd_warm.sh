@@ -5,7 +5,7 @@
 # and ends as the whole run; cfd.warm_start=false starts from rest.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=3
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=3
       --set output.plots=no)
 json_has() { grep -q "$2" "$1/summary.json" || fail "$1/summary.json lacks $2"; }
 

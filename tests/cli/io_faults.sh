@@ -5,7 +5,7 @@
 # holds DIR/.flaptrim.lock, and a lock left by a killed run is taken over.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no -q)
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no -q)
 
 # -- lock: a holder (flock(1) takes the same flock(2) lock flaptrim does)
 printf '[wing]\nlength = 3 mm\n' >"$TMP/good.ini"
@@ -25,7 +25,7 @@ expect_status 0 "$FT" qs "$TMP/good.ini" -o "$TMP/locked" -q --set output.plots=
 [ -s "$TMP/locked/summary.json" ] || fail "no summary.json after taking over a stale lock"
 [ -e "$TMP/locked/.flaptrim.lock" ] && fail "the lock file outlived its run"
 # two real runs at once: one CFD run holds the directory while it computes
-"$FT" cfd "$ex" -o "$TMP/busy" --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.min_cycles=2 --set cfd.max_cycles=2 --set output.plots=no -q >/dev/null 2>&1 &
+"$FT" cfd "$ex" -o "$TMP/busy" "${leaky[@]}" --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.min_cycles=2 --set cfd.max_cycles=2 --set output.plots=no -q >/dev/null 2>&1 &
 first=$!
 for _ in $(seq 50); do [ -e "$TMP/busy/.flaptrim.lock" ] && break; sleep 0.1; done
 expect_status 2 "$FT" qs "$TMP/good.ini" -o "$TMP/busy" -q
@@ -46,7 +46,7 @@ if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=300k tmpfs "$small" 2>/dev/null;
     umount "$small"
     # room for the first checkpoint only: the second fails, the first is kept
     mount -t tmpfs -o size=700k tmpfs "$small"
-    expect_status 1 "$FT" cfd "$ex" -o "$small/c" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 \
+    expect_status 1 "$FT" cfd "$ex" -o "$small/c" "${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 \
         --set cfd.min_cycles=3 --set cfd.max_cycles=3 --set output.plots=no -q
     [ -s "$small/c/checkpoint.h5" ] || fail "the earlier checkpoint was lost"
     ls "$small/c" | grep -q '\.tmp\.' && fail "temporary files left behind"

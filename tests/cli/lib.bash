@@ -7,6 +7,12 @@ TMP=$3
 rm -rf "$TMP" && mkdir -p "$TMP"
 failures=0
 
+# The leaky explicit plate (C_eta 0.002 T as given, ab2) that the tests of
+# the run's mechanics (resume, warm start, faults, MPI) were sized on: the
+# default leak-set C_eta with rk3_split costs ~6x a cycle and those tests
+# check bytes and files, not loads. cfd_basic.sh runs the defaults.
+leaky=(--set cfd.c_eta=0.002 --set cfd.scheme=ab2)
+
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # expect_status CODE CMD...: run CMD, capture stdout/stderr in $TMP/out, $TMP/err

@@ -20,7 +20,7 @@ head -1 "$TMP/opt/optimize_history.csv" | grep -q '^evaluation,kinematics.alpha_
     fail "optimize_history.csv header"
 grep -q '^--set=kinematics.alpha_mid=.*rad$' "$TMP/opt/optimum.set" || fail "optimum.set"
 # the trim.json drives cfd (the optimum's alpha_mid is used)
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no -q)
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no -q)
 a=$(grep -o '"alpha_mid_deg":	[0-9.]*' "$TMP/opt/trim.json" | head -1 | cut -f2 | cut -c1-5)
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/cfd" --kinematics "$TMP/opt/trim.json" "${tiny[@]}"
 grep -q "\"alpha_mid_deg\":	$a" "$TMP/cfd/summary.json" || fail "cfd did not run the optimum's alpha_mid ($a)"

@@ -8,11 +8,11 @@
 # runs on; the temporaries of killed runs are removed by the next run.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=2
+tiny=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=2 --set cfd.max_cycles=2
       --set cfd.field_phases=0,0.5 -q)
 # 24^3 for the real signals: a run of ~1.5 s, so that the signal sent once
 # the first checkpoint (step 50) is there lands mid-run
-sig=(--set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.min_cycles=2 --set cfd.max_cycles=2
+sig=("${leaky[@]}" --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.min_cycles=2 --set cfd.max_cycles=2
      --set cfd.checkpoint_every=50 --set output.plots=no -q)
 
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/whole" "${tiny[@]}"
@@ -53,7 +53,7 @@ done
 # a run that ended periodic (tolerance 0.5: after its third cycle, as
 # measured at 16^3), resumed with max_cycles 5, runs cycles 4 and 5 and then
 # holds what a run of 5 cycles holds
-per=(--set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=3 --set output.plots=no -q)
+per=("${leaky[@]}" --set cfd.nx=16 --set cfd.ny=16 --set cfd.nz=16 --set cfd.min_cycles=3 --set output.plots=no -q)
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/per" "${per[@]}" --set cfd.max_cycles=4 --set cfd.periodic_tol=0.5
 grep -q '"cycles":	3' "$TMP/per/summary.json" || fail "the periodic run did not stop after 3 cycles"
 cp -r "$TMP/per" "$TMP/per_tol"

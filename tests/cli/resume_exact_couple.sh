@@ -65,7 +65,7 @@ if [ "${FLAPTRIM_SANITIZED:-0}" = 1 ]; then
     finish
     exit 0
 fi
-cfd=(--set trim.phi_sum_limit=180deg --set trim.beta_limit=89deg
+cfd=("${leaky[@]}" --set trim.phi_sum_limit=180deg --set trim.beta_limit=89deg
      --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.clearance=1 --set cfd.min_cycles=1 --set cfd.max_cycles=1
      --set cfd.warm_min_cycles=1 --set cfd.checkpoint_every=50 --set coupling.max_iterations=3)
 expect_status 3 "$FT" couple "$ex" -o "$TMP/c" "${cfd[@]}" -q

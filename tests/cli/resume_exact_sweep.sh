@@ -44,7 +44,7 @@ if [ "${FLAPTRIM_SANITIZED:-0}" = 1 ]; then
     finish
     exit 0
 fi
-cfd=(--vary 'flight.speed=0:0.25:0.25 m/s' --coupled --set output.plots=no
+cfd=("${leaky[@]}" --vary 'flight.speed=0:0.25:0.25 m/s' --coupled --set output.plots=no
      --set trim.phi_sum_limit=180deg --set trim.beta_limit=89deg
      --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.clearance=1 --set cfd.min_cycles=1 --set cfd.max_cycles=1
      --set cfd.warm_min_cycles=1 --set cfd.checkpoint_every=50 --set coupling.max_iterations=2)

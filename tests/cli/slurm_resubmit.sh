@@ -29,7 +29,7 @@ EOF
 printf '#!/bin/sh\nexit 1\n' >"$shims/scontrol"
 chmod +x "$shims"/*
 
-cfd=(--set trim.phi_sum_limit=180deg --set trim.beta_limit=89deg
+cfd=("${leaky[@]}" --set trim.phi_sum_limit=180deg --set trim.beta_limit=89deg
      --set cfd.nx=24 --set cfd.ny=24 --set cfd.nz=24 --set cfd.clearance=1 --set cfd.min_cycles=1 --set cfd.max_cycles=1
      --set cfd.warm_min_cycles=1 --set cfd.checkpoint_every=50 --set coupling.max_iterations=3
      --set output.plots=no)
