@@ -7,6 +7,10 @@
 # Dickinson et al. (1999) fit, and the steps and wall time of each run.
 # usage: bench/studies/mask_variants.sh BUILD OUT THREADS ALPHA RE VARIANT...
 #   e.g. ... build /tmp/mv 2 40 100 base:6.5 h1:6.5:cfd.mask_smoothing=1
+# CFD_SETS (environment): extra assignments for every CFD run, e.g.
+# CFD_SETS="cfd.c_eta=0.002 cfd.scheme=ab2" for the leaky explicit plate
+# that was the default before cfd.leak = 0.01 (docs/validation.md's tables
+# say which they used).
 set -euo pipefail
 ft=$1/flaptrim out=$2 threads=$3 alpha=$4 re=$5
 shift 5
@@ -20,6 +24,7 @@ for v in "$@"; do
     d="$out/$label"
     set=(--set "kinematics.frequency=$f Hz" --set "kinematics.pitch_mean=$alpha deg"
          --set cfd.points_per_chord="$ppc" --set cfd.threads="$threads" --set cfd.warm_start=false)
+    for x in ${CFD_SETS:-}; do set+=(--set "$x"); done
     if [ -n "${extra:-}" ]; then
         IFS=, read -ra kv <<<"$extra"
         for x in "${kv[@]}"; do set+=(--set "$x"); done

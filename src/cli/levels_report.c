@@ -33,6 +33,9 @@ cJSON *cli_levels_json(const ft_aero_model *m)
             cJSON_AddNumberToObject(g, "steps", (double)r->run[l]->steps);
             cJSON_AddNumberToObject(g, "cycles", r->run[l]->cycles);
             cJSON_AddBoolToObject(g, "periodic", r->run[l]->periodic);
+            cJSON_AddNumberToObject(g, "leak", r->run[l]->leak);
+            cJSON_AddStringToObject(g, "scheme", ft_ns_scheme_name(r->run[l]->scheme));
+            cJSON_AddNumberToObject(g, "sponge_R", r->run[l]->sponge);
         }
         cJSON *mean = cJSON_AddObjectToObject(g, "mean");
         for (int k = 0; k < FT_LEVEL_Q_COUNT; k++)

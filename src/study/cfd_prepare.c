@@ -83,9 +83,9 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
     if (leak > 0.02)
         ft_study_say(h, FT_STUDY_PROGRESS,
                      "cfd: warning: a leak above 2 %% lowers the lift by several %% "
-                     "(docs/validation.md, \"Wing mask variants\"); cfd.leak = 0.01 (here C_eta "
-                     "%.2g T) keeps it at 1 %% (with scheme = ab2_split or rk3_split for a step "
-                     "not bound by C_eta)",
+                     "(docs/validation.md, \"Wing mask variants\"); without cfd.c_eta the "
+                     "default cfd.leak = 0.01 (here C_eta %.2g T) keeps it at 1 %% (with scheme = "
+                     "rk3_split, the default, for a step not bound by 0.9 C_eta)",
                      ce1);
     if (ram > 0.0 && (double)bytes > 0.8 * ram)
         /* the grid keys, by where they were set */

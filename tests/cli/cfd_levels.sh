@@ -22,6 +22,10 @@ assert c["levels"] == 2 and c["ratio"] == 1.5, c
 assert all(b == 1.5 * a for a, b in zip(g0["n"], g1["n"])), (g0["n"], g1["n"])
 assert abs(g1["dx_R"] * 1.5 - g0["dx_R"]) < 1e-12 * g0["dx_R"]
 assert abs(g1["c_eta"] / g0["c_eta"] - (1 / 1.5) ** 2) < 1e-12
+# the default: the coarsest C_eta from a 1 % leak, which k_eta then refines
+# as dx (the leak ~ C_eta/t, t = dx), stepped by rk3_split
+assert abs(g0["leak"] - 0.01) < 1e-12 and abs(g1["leak"] / g0["leak"] - 1 / 1.5) < 1e-12, (g0, g1)
+assert g0["scheme"] == g1["scheme"] == "rk3_split" and g0["sponge_R"] == 0.3, (g0, g1)
 # two grids, formal order 1: value = fine + (fine - coarse) / (1.5 - 1),
 # error bar = 3 |fine - coarse| / 0.5 (Roache's two-grid safety factor)
 q = c["quantities"]["lift_N"]

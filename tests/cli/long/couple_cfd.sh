@@ -1,6 +1,7 @@
 # A real CFD coupling of the baseline hover at CI resolution (64^3, box
-# 3.5 R): the coupled trim converges, its CFD mean loads trim the vehicle
-# within the tolerance, and the kinematics moved from the QS trim the way
+# 3.5 R, the leaky explicit plate of lib.bash that the bounds below were
+# measured on): the coupled trim converges, its CFD mean loads trim the
+# vehicle within the tolerance, and the kinematics moved from the QS trim the way
 # the CFD's lift deficit demands.
 #
 # Tolerances: at 64^3 a CFD run of 2-4 cycles from the previous flow is
@@ -16,7 +17,7 @@ if [ "${FLAPTRIM_SANITIZED:-0}" = 1 ]; then
     exit 77
 fi
 ex="$SRC/examples/drosophila.ini"
-expect_status 0 "$FT" couple "$ex" -o "$TMP/c" -q --set output.plots=no \
+expect_status 0 "$FT" couple "$ex" -o "$TMP/c" -q --set output.plots=no "${leaky[@]}" \
     --set cfd.nx=64 --set cfd.ny=64 --set cfd.nz=64 \
     --set cfd.box_x=3.5 --set cfd.box_y=3.5 --set cfd.box_z=3.5 \
     --set cfd.min_cycles=3 --set cfd.max_cycles=4 --set cfd.threads=2 \
