@@ -270,42 +270,99 @@ static ft_status record_span(cfd_state *q, const ft_aero_input *in, ft_ns_solver
     return st;
 }
 
-/* Mean of the steps in [t_a, t_b) by the trapezoidal rule on the
- * (non-uniform) step times: total force, moment about the CG, power. */
-static void cycle_mean(const ft_cfd_run *r, const ft_vehicle *v, double ta, double tb,
+/* ---- the step history as time integrals ------------------------------------
+ * The loads are known at the steps' times, linear in between. The history of
+ * a run ends one step before its last cycle does (a step's loads are those at
+ * its start), so a window reaching past the last step takes that part one
+ * period earlier, where the periodic loads repeat it: every cycle then has its
+ * whole period, and the cycle means of cycles.csv and the phase means of the
+ * model's loads are one and the same integral. */
+
+/* One quantity at step i: component k of a part's force or moment series
+ * (series set), or, series NULL, the total's k-th of F (0-2), M about the
+ * CG (3-5), P (6). */
+typedef struct {
+    const double *series;
+    int k;
+    const ft_vehicle *v;
+} step_value;
+
+static double value_at(const ft_cfd_run *r, const step_value *q, long j)
+{
+    if (q->series)
+        return q->series[3 * j + q->k];
+    if (q->k == 6)
+        return r->P[0][j] + r->P[1][j];
+    double x = 0.0;
+    for (int p = 0; p < NPARTS; p++)
+        x += q->k < 3 ? r->F[p][3 * j + q->k] : r->M[p][3 * j + q->k - 3];
+    if (q->k >= 3) /* wing moments are about the hinges: move them to the CG */
+        for (int side = 0; side < FT_NWINGS; side++) {
+            double hxF[3];
+            v3_cross(q->v->hinge[side], &r->F[side][3 * j], hxF);
+            x += hxF[q->k - 3];
+        }
+    return x;
+}
+
+/* ∫ over [ta, tb] ∩ the history, the length integrated added to *covered. */
+static double raw_integral(const ft_cfd_run *r, const step_value *q, double ta, double tb,
+                           long *hint, double *covered)
+{
+    long i = *hint;
+    while (i > 0 && r->t[i] > ta)
+        i--;
+    while (i + 1 < r->steps && r->t[i + 1] <= ta)
+        i++;
+    *hint = i;
+    double sum = 0.0;
+    for (; i + 1 < r->steps && r->t[i] < tb; i++) {
+        double t0 = r->t[i], t1 = r->t[i + 1], a = fmax(t0, ta), b = fmin(t1, tb);
+        if (!(b > a) || !(t1 > t0))
+            continue;
+        double y0 = value_at(r, q, i), y1 = value_at(r, q, i + 1);
+        sum += 0.5 * (2.0 * y0 + (y1 - y0) * ((a - t0) + (b - t0)) / (t1 - t0)) * (b - a);
+        *covered += b - a;
+    }
+    return sum;
+}
+
+/* ∫ over [ta, tb], the part past the last step taken one period T earlier. */
+static double integral(const ft_cfd_run *r, const step_value *q, double ta, double tb, double T,
+                       long *hint, double *covered)
+{
+    double last = r->t[r->steps - 1];
+    double s = raw_integral(r, q, ta, fmin(tb, last), hint, covered);
+    if (tb > last)
+        s += raw_integral(r, q, fmax(ta, last) - T, tb - T, hint, covered);
+    return s;
+}
+
+/* Mean over the cell [ta, tb] of the cycle [c0, c0 + T], a cell reaching
+ * past either end of the cycle wrapped to its other end. */
+static double cell_mean(const ft_cfd_run *r, const step_value *q, double c0, double T,
+                        double ta, double tb, long *hint)
+{
+    double s, w = 0.0;
+    if (ta < c0)
+        s = integral(r, q, ta + T, c0 + T, T, hint, &w) + integral(r, q, c0, tb, T, hint, &w);
+    else if (tb > c0 + T)
+        s = integral(r, q, ta, c0 + T, T, hint, &w) + integral(r, q, c0, tb - T, T, hint, &w);
+    else
+        s = integral(r, q, ta, tb, T, hint, &w);
+    return w > 0.0 ? s / w : 0.0;
+}
+
+/* Cycle means over [ta, ta + T] (forces and moments about the CG of the
+ * whole vehicle, wing power): F[3], M[3], P. */
+static void cycle_mean(const ft_cfd_run *r, const ft_vehicle *v, double ta, double T,
                        double out[7])
 {
-    memset(out, 0, 7 * sizeof *out);
-    double span = 0.0;
-    for (long i = 1; i < r->steps; i++) {
-        double t0 = r->t[i - 1], t1 = r->t[i];
-        if (t1 <= ta || t0 >= tb)
-            continue;
-        double w = 0.5 * (t1 - t0);
-        span += t1 - t0;
-        for (long j = i - 1; j <= i; j++) {
-            double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
-            for (int p = 0; p < NPARTS; p++)
-                for (int k = 0; k < 3; k++) {
-                    F[k] += r->F[p][3 * j + k];
-                    M[k] += r->M[p][3 * j + k];
-                }
-            /* wing moments are about the hinges: move them to the CG */
-            for (int side = 0; side < FT_NWINGS; side++) {
-                double hxF[3];
-                v3_cross(v->hinge[side], &r->F[side][3 * j], hxF);
-                v3_axpy(1.0, hxF, M);
-            }
-            for (int k = 0; k < 3; k++) {
-                out[k] += w * F[k];
-                out[3 + k] += w * M[k];
-            }
-            out[6] += w * (r->P[0][j] + r->P[1][j]);
-        }
+    long hint = 0;
+    for (int k = 0; k < 7; k++) {
+        step_value q = {NULL, k, v};
+        out[k] = cell_mean(r, &q, ta, T, ta, ta + T, &hint);
     }
-    if (span > 0.0)
-        for (int k = 0; k < 7; k++)
-            out[k] /= span;
 }
 
 /* Periodic when every cycle-mean component changed by less than tol times
@@ -324,44 +381,37 @@ static int is_periodic(const ft_cfd_run *r, const ft_vehicle *v, double tol)
     return 1;
 }
 
-/* Value of component k of part p's series at time t, linear in time
- * between the bracketing steps (steps are sorted; t inside the run). */
-static double sample(const ft_cfd_run *r, const double *series, int k, double t, long *hint)
-{
-    long i = *hint;
-    while (i + 1 < r->steps && r->t[i + 1] < t)
-        i++;
-    while (i > 0 && r->t[i] > t)
-        i--;
-    *hint = i;
-    if (i + 1 >= r->steps)
-        return series[3 * i + k];
-    double w = (t - r->t[i]) / (r->t[i + 1] - r->t[i]);
-    return (1.0 - w) * series[3 * i + k] + w * series[3 * (i + 1) + k];
-}
-
-/* The last complete cycle onto the caller's phases: wing loads into the
- * wing frame, F_W = R_BW^T F_B, M_W = R_BW^T M_hinge; body loads as they are. */
+/* The last complete cycle onto the caller's phases, each phase the mean
+ * over its cell of width T/n centred on it (wrapping around the cycle):
+ * for the equispaced phases i/n the cells tile the cycle, so the
+ * phase-mean of the returned loads is the cycle mean, and the
+ * step-to-step jitter of the loads (rk3_split: ~8 % of W in hover) is not
+ * aliased into it as point samples would (±3 % of the lift at 100
+ * phases). Wing loads into the wing frame at the phase, F_W = R_BW^T F_B,
+ * M_W = R_BW^T M_hinge; body loads as they are. */
 static void resample(const cfd_state *q, const ft_aero_input *in, ft_cycle_loads *L)
 {
     const ft_cfd_run *r = &q->run;
-    double f = in->kinematics->frequency, start = (r->cycles - 1) / f;
+    double f = in->kinematics->frequency, T = 1.0 / f, c0 = (r->cycles - 1) / f;
     long hint = 0;
+    const double half = 0.5 * T / L->n;
     for (int i = 0; i < L->n; i++) {
-        double t = start + L->phase[i] / f;
+        double tc = c0 + fmod(L->phase[i], 1.0) * T, ta = tc - half, tb = tc + half;
         for (int side = 0; side < FT_NWINGS; side++) {
             double Fb[3], Mb[3];
             for (int k = 0; k < 3; k++) {
-                Fb[k] = sample(r, r->F[side], k, t, &hint);
-                Mb[k] = sample(r, r->M[side], k, t, &hint);
+                step_value qf = {r->F[side], k, NULL}, qm = {r->M[side], k, NULL};
+                Fb[k] = cell_mean(r, &qf, c0, T, ta, tb, &hint);
+                Mb[k] = cell_mean(r, &qm, c0, T, ta, tb, &hint);
             }
             const ft_wing_state *st = &L->state[side][i];
             m3_tmul_v(M3C(st->R_bw), Fb, L->wing[side][i].F_w);
             m3_tmul_v(M3C(st->R_bw), Mb, L->wing[side][i].M_w);
         }
         for (int k = 0; k < 3; k++) {
-            L->body[i].F_b[k] = sample(r, r->F[PART_BODY], k, t, &hint);
-            L->body[i].M_cg[k] = sample(r, r->M[PART_BODY], k, t, &hint);
+            step_value qf = {r->F[PART_BODY], k, NULL}, qm = {r->M[PART_BODY], k, NULL};
+            L->body[i].F_b[k] = cell_mean(r, &qf, c0, T, ta, tb, &hint);
+            L->body[i].M_cg[k] = cell_mean(r, &qm, c0, T, ta, tb, &hint);
         }
     }
 }
@@ -644,7 +694,7 @@ static ft_status after_step(cfd_state *q, run_control *rc, const ft_aero_input *
             st = field_frame(q, rc, s, c, err);
     const int cycle_end = at(t, c + 1.0);
     if (st == FT_OK && cycle_end) {
-        cycle_mean(r, in->vehicle, c / f, (c + 1) / f, &r->cycle_mean[7 * c]);
+        cycle_mean(r, in->vehicle, c / f, 1.0 / f, &r->cycle_mean[7 * c]);
         r->cycles++;
         if (r->cycles >= min_cycles(q) && r->cycles >= rc->judge_from &&
             is_periodic(r, in->vehicle, q->opt.periodic_tol))

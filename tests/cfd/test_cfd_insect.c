@@ -147,19 +147,28 @@ static void test_cfd_model_contract(void **state)
 {
     (void)state;
     fixture fx;
-    ft_cfd_options o = cfd_options(32, 1, 1);
+    ft_cfd_options o = cfd_options(32, 2, 2); /* the last cycle not the first */
     cfd_model_run mr;
     cfd_model_run_baseline(&o, 40, &fx, &mr);
     assert_string_equal(ft_aero_name(mr.m), "cfd");
     const ft_cfd_run *run = mr.r;
     const ft_cycle_loads *L = mr.L;
     assert_non_null(run);
-    assert_int_equal(run->cycles, 1);
-    assert_true(run->steps > 50);
+    assert_int_equal(run->cycles, 2);
+    assert_true(run->steps > 100);
     ft_mean_loads M;
     ft_cycle_loads_mean(L, &M);
     assert_true(M.power > 0.0);
     double W = fx.vehicle.weight;
+    /* each phase is its cell's mean of the step history, so at equispaced
+     * phases the contract's cycle mean is the run's (trapezoidal) cycle
+     * mean to round-off: forces and moments about the CG, both linear in
+     * the loads. Point samples missed it by 1-3 % of W here. */
+    const double *cm = run->cycle_mean + 7 * (run->cycles - 1);
+    for (int k = 0; k < 3; k++) {
+        assert_true(fabs(M.F[k] - cm[k]) < 1e-12 * W);
+        assert_true(fabs(M.M[k] - cm[3 + k]) < 1e-12 * W * fx.vehicle.wing.spec.length);
+    }
     for (int i = 0; i < L->n; i++) {
         const ft_wing_loads *a = &L->wing[0][i], *b = &L->wing[1][i];
         assert_true(fabs(a->F_b[2] - b->F_b[2]) < 1e-6 * W);
