@@ -218,6 +218,16 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
         res->run[l] = q->level[l] ? ft_cfd_last_run(q->level[l]) : NULL;
         if (st == FT_OK)
             ft_level_quantities(q->loads[l], res->mean[l]);
+        /* a level stopped by the cycle limit carries a start-up error the
+         * extrapolation does not know of (docs/validation.md, "Where the
+         * grid sits": 4 %/cycle at c/dx 5.25 after 4 cycles) */
+        if (st == FT_OK && res->run[l] && !res->run[l]->periodic) {
+            snprintf(line, sizeof line,
+                     "warning: level %d of %d is not periodic after %d cycles (cfd.max_cycles); "
+                     "its means still carry the start-up",
+                     l + 1, q->opt.levels, res->run[l]->cycles);
+            notify(&q->cfd, line);
+        }
     }
     if (st != FT_OK)
         return st;
