@@ -6,9 +6,13 @@
 # uncertainty.
 . "$(dirname "$0")/lib.bash"
 ex="$SRC/examples/drosophila.ini"
-tiny=(--set cfd.points_per_chord=1.5 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no -q)
+loud=(--set cfd.points_per_chord=1.5 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no)
+tiny=("${loud[@]}" -q)
 expect_status 0 "$FT" trim "$ex" -o "$TMP/trim" --set output.plots=no
-expect_status 0 "$FT" cfd "$ex" -o "$TMP/lv" --kinematics "$TMP/trim/trim.json" --levels 2 "${tiny[@]}"
+expect_status 0 "$FT" cfd "$ex" -o "$TMP/lv" --kinematics "$TMP/trim/trim.json" --levels 2 "${loud[@]}"
+# a level stopped by the cycle limit says so (one cycle cannot be judged periodic)
+expect_err "level 1 of 2 is not periodic after 1 cycles"
+expect_err "level 2 of 2 is not periodic after 1 cycles"
 [ -s "$TMP/lv/convergence.csv" ] || fail "no convergence.csv"
 [ "$(wc -l <"$TMP/lv/convergence.csv")" -eq 9 ] || fail "convergence.csv: 8 quantities expected"
 [ -s "$TMP/lv/checkpoint.h5.L0" ] && [ -s "$TMP/lv/checkpoint.h5.L1" ] || fail "one checkpoint per level expected"
@@ -37,11 +41,6 @@ assert abs(q["error_bar"] - 3 * abs(f - co) / 0.5) < 1e-12 * abs(f)
 assert abs(s["lift_N"] - q["value"]) < 1e-9 * abs(f), (s["lift_N"], q["value"])
 assert c["extrapolated"] is True
 PY
-# a level stopped by the cycle limit says so (one cycle cannot be judged periodic)
-expect_status 0 "$FT" cfd "$ex" -o "$TMP/lvw" --kinematics "$TMP/trim/trim.json" --levels 2 \
-    --set cfd.points_per_chord=1.5 --set cfd.min_cycles=1 --set cfd.max_cycles=1 --set output.plots=no
-expect_err "level 1 of 2 is not periodic after 1 cycles"
-expect_err "level 2 of 2 is not periodic after 1 cycles"
 # refusals name the key and leave nothing behind
 expect_status 2 "$FT" cfd "$ex" -o "$TMP/bad1" --kinematics "$TMP/trim/trim.json" --levels 4 "${tiny[@]}"
 expect_err "cfd.levels"
