@@ -163,7 +163,8 @@ static void test_cfd_model_contract(void **state)
     /* each phase is its cell's mean of the step history, so at equispaced
      * phases the contract's cycle mean is the run's (trapezoidal) cycle
      * mean to round-off: forces and moments about the CG, both linear in
-     * the loads. Point samples missed it by 1-3 % of W here. */
+     * the loads (point samples do not: +-3 % of the default hover's lift at
+     * 100 phases, docs/theory.md 9). */
     const double *cm = run->cycle_mean + 7 * (run->cycles - 1);
     for (int k = 0; k < 3; k++) {
         assert_true(fabs(M.F[k] - cm[k]) < 1e-12 * W);
