@@ -4,17 +4,15 @@
 # a box 1.5x as long on every axis at the same dx (c/dx = PPC), last-cycle means.
 # usage: bench/studies/box_independence.sh BUILD_DIR OUT_DIR [PPC] [THREADS] [CLEARANCE] [CONDITIONS]
 # (CONDITIONS: "hover:0 v1:1", names and flight speeds in m/s)
-# CFD_SETS (environment): extra assignments for every CFD run, e.g.
-# CFD_SETS="cfd.c_eta=0.002 cfd.scheme=ab2" for the leaky explicit plate
-# that was the default before cfd.leak = 0.01 (docs/validation.md's tables
-# say which they used).
+# CFD_SETS (environment): extra --set assignments for every CFD run (cfd_sets.bash).
 set -euo pipefail
 ft=$1/flaptrim out=$2 ppc=${3:-6.5} threads=${4:-1} clearance=${5:-1.0} conditions=${6:-hover:0 v1:1}
 ex=$(dirname "$0")/../../examples/drosophila.ini
 mkdir -p "$out"
 common=(--set cfd.points_per_chord=$ppc --set cfd.clearance=$clearance --set cfd.min_cycles=4 --set cfd.max_cycles=5
         --set cfd.threads=$threads --set cfd.warm_start=false --set output.plots=no)
-for x in ${CFD_SETS:-}; do common+=(--set "$x"); done
+. "$(dirname "$0")/cfd_sets.bash"
+common+=(${cfd_sets[@]+"${cfd_sets[@]}"})
 for cond in $conditions; do
     name=${cond%%:*} speed=${cond##*:}
     [ -s "$out/$name-trim/trim.json" ] ||

@@ -7,16 +7,14 @@
 # Dickinson et al. (1999) fit, and the steps and wall time of each run.
 # usage: bench/studies/mask_variants.sh BUILD OUT THREADS ALPHA RE VARIANT...
 #   e.g. ... build /tmp/mv 2 40 100 base:6.5 h1:6.5:cfd.mask_smoothing=1
-# CFD_SETS (environment): extra assignments for every CFD run, e.g.
-# CFD_SETS="cfd.c_eta=0.002 cfd.scheme=ab2" for the leaky explicit plate
-# that was the default before cfd.leak = 0.01 (docs/validation.md's tables
-# say which they used).
+# CFD_SETS (environment): extra --set assignments for every CFD run (cfd_sets.bash).
 set -euo pipefail
 ft=$1/flaptrim out=$2 threads=$3 alpha=$4 re=$5
 shift 5
 here=$(dirname "$0")
 case=$here/revolving_wing.ini
 f=$(python3 -c "print('%.6g' % ($re / 0.3757))")
+. "$here/cfd_sets.bash"
 mkdir -p "$out"
 printf '%-14s %5s %8s %8s %8s %8s %6s %7s\n' variant ppc CL CL/fit CD CD/fit steps wall_s
 for v in "$@"; do
@@ -24,7 +22,7 @@ for v in "$@"; do
     d="$out/$label"
     set=(--set "kinematics.frequency=$f Hz" --set "kinematics.pitch_mean=$alpha deg"
          --set cfd.points_per_chord="$ppc" --set cfd.threads="$threads" --set cfd.warm_start=false)
-    for x in ${CFD_SETS:-}; do set+=(--set "$x"); done
+    set+=(${cfd_sets[@]+"${cfd_sets[@]}"})
     if [ -n "${extra:-}" ]; then
         IFS=, read -ra kv <<<"$extra"
         for x in "${kv[@]}"; do set+=(--set "$x"); done

@@ -9,24 +9,21 @@
 # 70 deg of travel, 1.9 cbar at r2, past the start transient; before the
 # wings near each other at the end of the stroke): revolving_coeffs.py.
 # usage: bench/studies/revolving_wing.sh BUILD_DIR OUT_DIR [PPC] [THREADS] [SCHEME] [RE...]
-# CFD_SETS (environment): extra assignments for every CFD run, e.g.
-# CFD_SETS="cfd.c_eta=0.002 cfd.scheme=ab2" for the leaky explicit plate
-# that was the default before cfd.leak = 0.01 (docs/validation.md's tables
-# say which they used).
+# CFD_SETS (environment): extra --set assignments for every CFD run (cfd_sets.bash).
 set -euo pipefail
 ft=$1/flaptrim out=$2 ppc=${3:-6.5} threads=${4:-1} scheme=${5:-ab2}
 shift $(( $# < 5 ? $# : 5 ))
 res=("$@"); [ ${#res[@]} -gt 0 ] || res=(100 200)
 case=$(dirname "$0")/revolving_wing.ini
+. "$(dirname "$0")/cfd_sets.bash"
 mkdir -p "$out"
 for re in "${res[@]}"; do
     f=$(python3 -c "print('%.6g' % ($re / 0.3757))")
     for a in 10 25 40 55 70; do
         d="$out/re${re}_a$a"
         set=(--set "kinematics.frequency=$f Hz" --set "kinematics.pitch_mean=$a deg")
-        cset=(); for x in ${CFD_SETS:-}; do cset+=(--set "$x"); done
         "$ft" qs "$case" "${set[@]}" -o "$d-qs" -q >/dev/null
-        "$ft" cfd "$case" "${set[@]}" ${cset[@]+"${cset[@]}"} --set cfd.points_per_chord=$ppc --set cfd.scheme=$scheme \
+        "$ft" cfd "$case" "${set[@]}" ${cfd_sets[@]+"${cfd_sets[@]}"} --set cfd.points_per_chord=$ppc --set cfd.scheme=$scheme \
             --set cfd.threads=$threads --set cfd.warm_start=false -o "$d-cfd" 2>"$d-cfd.log" >/dev/null
     done
 done
