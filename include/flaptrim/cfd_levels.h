@@ -94,6 +94,8 @@ typedef struct {
     double history_order;   /* p applied to the per-phase loads (NaN:
                                the finest grid's loads are returned)    */
     int extrapolated;       /* the returned loads are extrapolated      */
+    int unsettled;          /* a level stopped by cfd.max_cycles before
+                               it was periodic: nothing extrapolated    */
     const ft_cfd_run *run[FT_CFD_LEVELS_MAX]; /* each level's run       */
 } ft_cfd_levels_result;
 

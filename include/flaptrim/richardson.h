@@ -17,8 +17,11 @@
  * F_s = 3 (Roache's two-grid safety factor).
  *
  * Never silently: when s < 0 (oscillatory), when p falls outside
- * [p_lo, p_hi], or when the iteration does not settle, the result is the
- * finest value with |φ1 − φ2| as its error bar, and `status` says why.
+ * [p_lo, p_hi], when the iteration does not settle, or when the caller
+ * says a grid's value has not settled (`unsettled`: a CFD level stopped
+ * by its cycle limit before it was periodic still carries its start-up,
+ * which no power law of h describes), the result is the finest value with
+ * |φ1 − φ2| as its error bar, and `status` says why.
  */
 #ifndef FLAPTRIM_RICHARDSON_H
 #define FLAPTRIM_RICHARDSON_H
@@ -38,11 +41,12 @@ typedef enum {
     FT_RICH_CONVERGED,   /* the grids agree to round-off: U = 0             */
     FT_RICH_OSCILLATORY, /* s < 0: finest value, U = |φ1 − φ2|              */
     FT_RICH_ORDER_OUT,   /* p outside [p_lo, p_hi]: finest value, U = |φ1 − φ2| */
+    FT_RICH_UNSETTLED,   /* a grid's value not settled: finest, U = |φ1 − φ2| */
     FT_RICH_STATUS_COUNT
 } ft_rich_status;
 
 /* "single", "three-grid", "two-grid", "converged", "oscillatory",
- * "order-out-of-band". */
+ * "order-out-of-band", "unsettled". */
 const char *ft_rich_status_name(ft_rich_status s);
 
 typedef struct {
@@ -51,6 +55,8 @@ typedef struct {
     double floor;         /* values within this of each other (absolute,
                              units of φ; default 0) count as converged: the
                              round-off of quantities that vanish by symmetry */
+    int unsettled;        /* nonzero: some grid's value has not settled, so
+                             never extrapolate (default 0)                  */
 } ft_rich_options;
 
 void ft_rich_options_default(ft_rich_options *o);

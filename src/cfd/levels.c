@@ -218,13 +218,15 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
         res->run[l] = q->level[l] ? ft_cfd_last_run(q->level[l]) : NULL;
         if (st == FT_OK)
             ft_level_quantities(q->loads[l], res->mean[l]);
-        /* a level stopped by the cycle limit carries a start-up error the
-         * extrapolation does not know of (docs/validation.md, "Where the
-         * grid sits": 4 %/cycle at c/dx 5.25 after 4 cycles) */
+        /* a level stopped by the cycle limit carries a start-up error that
+         * no power law of dx describes (docs/validation.md, "Where the grid
+         * sits": 4 %/cycle at c/dx 5.25 after 4 cycles), so the levels are
+         * then not extrapolated (ft_rich_options.unsettled) */
         if (st == FT_OK && res->run[l] && !res->run[l]->periodic) {
+            res->unsettled = 1;
             snprintf(line, sizeof line,
                      "warning: level %d of %d is not periodic after %d cycles (cfd.max_cycles); "
-                     "its means still carry the start-up",
+                     "its means still carry the start-up, so the levels are not extrapolated",
                      l + 1, q->opt.levels, res->run[l]->cycles);
             notify(&q->cfd, line);
         }
@@ -241,6 +243,7 @@ static ft_status levels_evaluate(void *state, const ft_aero_input *in, ft_cycle_
         }
         /* round-off of what vanishes by symmetry: 1e-9 of W, W R, W U_ref */
         ft_rich_options ro = q->opt.rich;
+        ro.unsettled = ro.unsettled || res->unsettled;
         double W = in->vehicle->weight, R = in->vehicle->wing.spec.length;
         ro.floor = 1e-9 * W * (k >= 3 && k <= 5 ? R : k == 6 ? 2.0 * R * in->kinematics->frequency : 1.0);
         st = ft_gci(n, h, phi, &ro, &res->q[k], err);

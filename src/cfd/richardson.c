@@ -8,7 +8,8 @@
 const char *ft_rich_status_name(ft_rich_status s)
 {
     static const char *const names[FT_RICH_STATUS_COUNT] = {
-        "single", "three-grid", "two-grid", "converged", "oscillatory", "order-out-of-band"};
+        "single", "three-grid", "two-grid", "converged", "oscillatory", "order-out-of-band",
+        "unsettled"};
     return s >= 0 && s < FT_RICH_STATUS_COUNT ? names[s] : "?";
 }
 
@@ -18,6 +19,7 @@ void ft_rich_options_default(ft_rich_options *o)
     o->p_lo = 0.5;
     o->p_hi = 3.0;
     o->floor = 0.0;
+    o->unsettled = 0;
 }
 
 double ft_gci_apply(double h1, double h2, double phi1, double phi2, double p)
@@ -93,6 +95,10 @@ ft_status ft_gci(int n, const double *h, const double *phi, const ft_rich_option
     if (fabs(e21) <= tiny && (n == 2 || fabs(phi[2] - phi[1]) <= tiny)) {
         out->error_bar = 0.0;
         out->status = FT_RICH_CONVERGED;
+        return FT_OK;
+    }
+    if (o->unsettled) {
+        fall_back(out, FT_RICH_UNSETTLED);
         return FT_OK;
     }
     double p, fs;

@@ -17,6 +17,7 @@ cJSON *cli_levels_json(const ft_aero_model *m)
     cJSON_AddNumberToObject(o, "levels", r->levels);
     cJSON_AddNumberToObject(o, "ratio", r->ratio);
     cJSON_AddBoolToObject(o, "extrapolated", r->extrapolated);
+    cJSON_AddBoolToObject(o, "unsettled", r->unsettled);
     cJSON_AddItemToObject(o, "history_order", number(r->history_order));
     cJSON *box = cJSON_AddArrayToObject(o, "box_R");
     for (int a = 0; a < 3; a++)
@@ -82,7 +83,10 @@ void cli_levels_print(const ft_aero_model *m, double weight, double length)
         fprintf(stderr, "  %-8.3g %-12.6g %-10.3g %s\n", q->order, q->value * s, q->error_bar * s,
                 ft_rich_status_name(q->status));
     }
-    if (!r->extrapolated)
+    if (r->unsettled)
+        fprintf(stderr, "  the per-phase loads are the finest grid's: a level is not periodic "
+                        "(no extrapolation; raise cfd.max_cycles)\n");
+    else if (!r->extrapolated)
         fprintf(stderr, "  the per-phase loads are the finest grid's: the lift's order is not "
                         "in its band (no extrapolation)\n");
 }

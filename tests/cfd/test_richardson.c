@@ -100,6 +100,23 @@ static void test_fallbacks(void **state)
     assert_int_equal(ft_gci(3, h, flat, NULL, &r, &err), FT_OK);
     assert_int_equal(r.status, FT_RICH_CONVERGED);
     assert_true(r.error_bar == 0.0 && r.value == 0.3);
+    /* a sequence the three-grid path would extrapolate, marked unsettled
+     * by the caller: the finest value, never extrapolated; values that
+     * agree to round-off (a symmetric zero) stay converged */
+    ft_rich_options o;
+    ft_rich_options_default(&o);
+    o.unsettled = 1;
+    double first[3];
+    sequence(1.0, 1.0, 0.0, 1.0, h, first);
+    assert_int_equal(ft_gci(3, h, first, &o, &r, &err), FT_OK);
+    assert_int_equal(r.status, FT_RICH_UNSETTLED);
+    assert_true(r.value == first[0] && isnan(r.extrapolated) && r.safety == 0.0);
+    assert_true(fabs(r.error_bar - fabs(first[0] - first[1])) < 1e-15);
+    assert_int_equal(ft_gci(2, h, first, &o, &r, &err), FT_OK);
+    assert_int_equal(r.status, FT_RICH_UNSETTLED);
+    assert_int_equal(ft_gci(3, h, flat, &o, &r, &err), FT_OK);
+    assert_int_equal(r.status, FT_RICH_CONVERGED);
+    assert_string_equal(ft_rich_status_name(FT_RICH_UNSETTLED), "unsettled");
 }
 
 /* Two grids: the formal order and Roache's safety factor 3; exact for a

@@ -10,9 +10,11 @@ loud=(--set cfd.points_per_chord=1.5 --set cfd.min_cycles=1 --set cfd.max_cycles
 tiny=("${loud[@]}" -q)
 expect_status 0 "$FT" trim "$ex" -o "$TMP/trim" --set output.plots=no
 expect_status 0 "$FT" cfd "$ex" -o "$TMP/lv" --kinematics "$TMP/trim/trim.json" --levels 2 "${loud[@]}"
-# a level stopped by the cycle limit says so (one cycle cannot be judged periodic)
+# a level stopped by the cycle limit says so (one cycle cannot be judged
+# periodic), and the levels are then not extrapolated
 expect_err "level 1 of 2 is not periodic after 1 cycles"
 expect_err "level 2 of 2 is not periodic after 1 cycles"
+expect_err "raise cfd.max_cycles"
 [ -s "$TMP/lv/convergence.csv" ] || fail "no convergence.csv"
 [ "$(wc -l <"$TMP/lv/convergence.csv")" -eq 9 ] || fail "convergence.csv: 8 quantities expected"
 [ -s "$TMP/lv/checkpoint.h5.L0" ] && [ -s "$TMP/lv/checkpoint.h5.L1" ] || fail "one checkpoint per level expected"
@@ -30,6 +32,26 @@ assert abs(g1["c_eta"] / g0["c_eta"] - (1 / 1.5) ** 2) < 1e-12
 # as dx (the leak ~ C_eta/t, t = dx), stepped by rk3_split
 assert abs(g0["leak"] - 0.01) < 1e-12 and abs(g1["leak"] / g0["leak"] - 1 / 1.5) < 1e-12, (g0, g1)
 assert g0["scheme"] == g1["scheme"] == "rk3_split" and g0["sponge_R"] == 0.3, (g0, g1)
+# levels with a start-up left in them: the finest grid's value, the
+# coarse-to-fine difference as the error bar, nothing extrapolated
+q = c["quantities"]["lift_N"]
+f, co = g1["mean"]["lift_N"], g0["mean"]["lift_N"]
+assert not g0["periodic"] and not g1["periodic"], (g0, g1)
+assert q["status"] == "unsettled" and q["extrapolated"] is None, q
+assert q["value"] == f and abs(q["error_bar"] - abs(f - co)) < 1e-12 * abs(f), (q, f, co)
+assert abs(s["lift_N"] - f) < 1e-9 * abs(f), (s["lift_N"], f)
+assert c["extrapolated"] is False and c["unsettled"] is True
+PY
+# periodic levels are extrapolated (three cycles, judged with a loose
+# tolerance: the coarse level's cycle 1 to 2 change exceeds W)
+expect_status 0 "$FT" cfd "$ex" -o "$TMP/lvp" --kinematics "$TMP/trim/trim.json" --levels 2 "${tiny[@]}" \
+    --set cfd.min_cycles=3 --set cfd.max_cycles=3 --set cfd.periodic_tol=0.5
+python3 - "$TMP/lvp/summary.json" <<'PY' || fail "periodic levels summary"
+import json, sys
+s = json.load(open(sys.argv[1]))
+c = s["convergence"]
+g0, g1 = c["grids"]
+assert g0["periodic"] and g1["periodic"] and c["unsettled"] is False, c
 # two grids, formal order 1: value = fine + (fine - coarse) / (1.5 - 1),
 # error bar = 3 |fine - coarse| / 0.5 (Roache's two-grid safety factor)
 q = c["quantities"]["lift_N"]
