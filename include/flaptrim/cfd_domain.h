@@ -83,6 +83,18 @@ void ft_cfd_domain_describe(const ft_cfd_options *o, const ft_cfd_clearance *c,
 /* The grid spacing of resolved options o: the largest box[a]/n[a]. */
 double ft_cfd_grid_dx(const ft_cfd_options *o);
 
+/* The coarsest c̄/Δx at which where the vehicle sits between grid nodes
+ * moved the tight-plate hover lift by no more than 1 % (docs/validation.md,
+ * "Where the grid sits": 37 % at 3.5, 2.4 % at 5.25, 1.0 % at 6.5 over
+ * sub-cell shifts of the CG). No error bar of the levels contains that
+ * spread: it does not fall as a power of Δx. */
+#define FT_CFD_PLACEMENT_PPC 6.5
+
+/* Nonzero when a grid of spacing dx [R] resolves the mean chord c̄ [R]
+ * more coarsely than FT_CFD_PLACEMENT_PPC (to 1e-9: the grid the default
+ * points_per_chord gives is not flagged). */
+int ft_cfd_placement_sensitive(double mean_chord_R, double dx);
+
 /* The wing plate's thickness at grid spacing dx: o->thickness, or with
  * o->thickness 0, mask_thickness dx. */
 double ft_cfd_plate_thickness(const ft_cfd_options *o, double dx);

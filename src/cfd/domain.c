@@ -247,6 +247,11 @@ double ft_cfd_grid_dx(const ft_cfd_options *o)
     return fmax(o->box[0] / o->n[0], fmax(o->box[1] / o->n[1], o->box[2] / o->n[2]));
 }
 
+int ft_cfd_placement_sensitive(double mean_chord_R, double dx)
+{
+    return mean_chord_R / dx < FT_CFD_PLACEMENT_PPC * (1.0 - 1e-9);
+}
+
 double ft_cfd_plate_thickness(const ft_cfd_options *o, double dx)
 {
     return o->thickness > 0.0 ? o->thickness : o->mask_thickness * dx;

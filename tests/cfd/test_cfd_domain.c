@@ -186,6 +186,19 @@ static void test_leak_closed_form(void **state)
     assert_true(fabs(w / (0.002 * u1 / 0.03) - 1.0) < 1e-12);
 }
 
+/* The placement warning's threshold: flagged below c̄/Δx 6.5, not at the
+ * grid the default points_per_chord gives (Δx = c̄/6.5 to round-off). */
+static void test_placement_threshold(void **state)
+{
+    (void)state;
+    const double c = 0.357;
+    assert_false(ft_cfd_placement_sensitive(c, c / 6.5));
+    assert_false(ft_cfd_placement_sensitive(c, c / 6.5 * (1.0 + 1e-12)));
+    assert_false(ft_cfd_placement_sensitive(c, c / 13.0));
+    assert_true(ft_cfd_placement_sensitive(c, c / 6.49));
+    assert_true(ft_cfd_placement_sensitive(c, c / 3.5));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -194,6 +207,7 @@ int main(void)
         cmocka_unit_test(test_plan_rule),
         cmocka_unit_test(test_resolve_refuses),
         cmocka_unit_test(test_leak_closed_form),
+        cmocka_unit_test(test_placement_threshold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,6 +15,8 @@ expect_status 0 "$FT" cfd "$ex" -o "$TMP/lv" --kinematics "$TMP/trim/trim.json" 
 expect_err "level 1 of 2 is not periodic after 1 cycles"
 expect_err "level 2 of 2 is not periodic after 1 cycles"
 expect_err "raise cfd.max_cycles"
+# c/dx 1.5: the placement warning
+expect_err "c/dx = 1.50 on the coarsest level, below 6.5"
 [ -s "$TMP/lv/convergence.csv" ] || fail "no convergence.csv"
 [ "$(wc -l <"$TMP/lv/convergence.csv")" -eq 9 ] || fail "convergence.csv: 8 quantities expected"
 [ -s "$TMP/lv/checkpoint.h5.L0" ] && [ -s "$TMP/lv/checkpoint.h5.L1" ] || fail "one checkpoint per level expected"
