@@ -19,8 +19,10 @@
  * penal_dt_factor C_sp with a sponge (both damping terms, −u/C_η and
  * −ω/C_sp, are explicit, and AB2 is stable on the negative real axis only
  * for λΔt >= −1), and dt_growth_max Δt_{n−1} (bounded r keeps b10, b11
- * bounded); or dt_fixed. The imposed mean flow û(0) = u_∞(t) is set
- * after every update.
+ * bounded); or dt_fixed. Steps land on the caller's event times: one
+ * within Δt is the last step's end, one within (Δt, 2Δt] is reached in
+ * two steps of half the distance. The imposed mean flow û(0) = u_∞(t) is
+ * set after every update.
  */
 #include <math.h>
 #include <string.h>
@@ -95,8 +97,16 @@ ft_status ft_ns_choose_dt(const ft_ns_solver *s, const double umax[3], double dt
                                 "%g fell below dt_min = %g (max|u| = %g, %g, %g)",
                                 s->t, s->steps, dt, dt_min, umax[0], umax[1], umax[2]);
     }
-    if (dt_cap > 0.0)
-        dt = fmin(dt, dt_cap);
+    if (dt_cap > 0.0) {
+        /* an event less than two steps away is reached in two equal steps:
+         * clipping the second to a sliver would cost log2(Δt/sliver) steps
+         * of regrowth under dt_growth_max (≈ 2–3 steps at each of the 8
+         * span-load phases of a cycle) */
+        if (o->dt_fixed <= 0.0 && dt_cap > dt && dt_cap <= 2.0 * dt)
+            dt = 0.5 * dt_cap;
+        else
+            dt = fmin(dt, dt_cap);
+    }
     *dt_out = dt;
     *cfl_out = dt * rate;
     return FT_OK;
