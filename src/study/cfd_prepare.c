@@ -48,6 +48,7 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
     if ((st = ft_ns_memory_estimate(&so, &bytes, err)) != FT_OK)
         return st;
     double ram = physical_bytes(), cbar = v->wing.mean_chord / v->wing.spec.length;
+    const double dx0 = ft_cfd_grid_dx(&r); /* the coarsest level's */
     char line[512];
     ft_cfd_domain_describe(&r, &cl, cbar, line, sizeof line);
     ft_study_say(h, FT_STUDY_PROGRESS, "cfd: %s%s; %.0f MiB", o->box[0] == 0.0 ? "automatic " : "",
@@ -60,19 +61,18 @@ static ft_status plan_run(const ft_case *c, const ft_vehicle *v, const ft_kinema
                      cl.min_gap < 0.0 ? "reaches" : "comes", fabs(cl.min_gap),
                      cl.min_gap < 0.0 ? "into" : "from", cl.min_side ? "high" : "low",
                      "xyz"[cl.min_axis], o->clearance);
-    if (ft_cfd_placement_sensitive(cbar, ft_cfd_grid_dx(&r)))
+    if (ft_cfd_placement_sensitive(cbar, dx0))
         ft_study_say(h, FT_STUDY_PROGRESS,
                      "cfd: warning: c/dx = %.2f on %s, below %g, where the loads depend by "
                      "more than 1 %% on where the vehicle sits between grid nodes (the hover "
                      "lift by 37 %% at c/dx 3.5; docs/validation.md, \"Where the grid sits\"); "
                      "no error bar contains that",
-                     cbar / ft_cfd_grid_dx(&r), lv->levels > 1 ? "the coarsest level" : "this grid",
+                     cbar / dx0, lv->levels > 1 ? "the coarsest level" : "this grid",
                      FT_CFD_PLACEMENT_PPC);
     /* the plate's leak (theory.md §9): on the coarsest grid and, with
      * levels, the finest, whose C_eta follows the rule */
     ft_cfd_apply_leak(&r, v, k, c->flight.speed);
     double ce1 = 0.0, leak = ft_cfd_leak_estimate(&r, v, k, c->flight.speed, &ce1);
-    double dx0 = ft_cfd_grid_dx(&r);
     char fine_note[160] = "";
     if (lv->levels > 1) {
         ft_cfd_options rf = r;
